@@ -24,7 +24,9 @@ _NOMINAL = "nominal robot time, replaced by measured motion"
 DEFAULT_OPERATIONS: tuple[OperationTemplate, ...] = (
     OperationTemplate("transfer", (("robot", 8.0),), source=_NOMINAL),
     OperationTemplate("move", (("robot", 10.0),), source=_NOMINAL),
-    OperationTemplate("hold", (("robot", 4.0), ("human", 4.0)), where="object", joint=True, source=_BD),
+    OperationTemplate(
+        "hold", (("robot", 4.0), ("human", 4.0)), where="object", joint=True, source=_BD
+    ),
     OperationTemplate("snap", (("human", 3.0),), where="build_spot", source=_BD),
     OperationTemplate("snap", (("human", 4.5),), where="object", source=_BD),
     OperationTemplate("position_screw", (("human", 3.0),), where="build_spot", source=_BD),

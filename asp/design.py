@@ -82,7 +82,9 @@ class Design:
         """One line per bracket: what it joins."""
         lines = []
         for name, btype in self.brackets:
-            held = ", ".join(f"{c.component}.{c.attach_point} ({c.slot})" for c in self.joined(name))
+            held = ", ".join(
+                f"{c.component}.{c.attach_point} ({c.slot})" for c in self.joined(name)
+            )
             lines.append(f"{name} ({btype}): {held}")
         return lines
 
@@ -110,7 +112,9 @@ class DesignResult:
             if only1 or only2:
                 a = "; ".join(f"{k[0]} joining {', '.join(k[1:])}" for k in sorted(only1))
                 b = "; ".join(f"{k[0]} joining {', '.join(k[1:])}" for k in sorted(only2))
-                lines.append(f"design 1 has {a or 'nothing else'} where design {i} has {b or 'nothing else'}")
+                lines.append(
+                    f"design 1 has {a or 'nothing else'} where design {i} has {b or 'nothing else'}"
+                )
             else:
                 lines.append(
                     f"design 1 and design {i} have brackets joining the same attach points of the same "
@@ -178,7 +182,13 @@ def design_facts(task: Task) -> list[str]:
     for name, kind, _cfg in instances:
         for ap in task.component(kind).attach_points:
             types = sorted(
-                {s.bracket for c in task.configurations if c.component == kind for s in c.attach if s.attach_point == ap.name}
+                {
+                    s.bracket
+                    for c in task.configurations
+                    if c.component == kind
+                    for s in c.attach
+                    if s.attach_point == ap.name
+                }
             )
             for btype in types:
                 order[btype] += 1
@@ -188,7 +198,7 @@ def design_facts(task: Task) -> list[str]:
         for name, kind, cfg in instances:
             assert cfg is not None
             by_class[(kind, cfg)].append(name)
-        for (kind, cfg_name), members in by_class.items():
+        for (_kind, cfg_name), members in by_class.items():
             cfg = next(c for c in task.configurations if c.name == cfg_name)
             first = _ordering_point(task, cfg)
             for a, b in zip(members, members[1:], strict=False):
@@ -217,11 +227,15 @@ def _ordering_point(task: Task, cfg: Configuration) -> str:
     return firsts[0]
 
 
-def _design_from_model(task: Task, model: tuple, instances: list[tuple[str, str, str | None]]) -> Design:
+def _design_from_model(
+    task: Task, model: tuple, instances: list[tuple[str, str, str | None]]
+) -> Design:
     index = {name: i for i, (name, _k, _c) in enumerate(instances)}
     uses = dict(iter_atoms(model, "uses"))
     ap_index = {
-        (name, ap.name): j for name, kind, _c in instances for j, ap in enumerate(task.component(kind).attach_points)
+        (name, ap.name): j
+        for name, kind, _c in instances
+        for j, ap in enumerate(task.component(kind).attach_points)
     }
     groups: dict[tuple[str, int], list[tuple[str, str]]] = defaultdict(list)
     for inst, ap, btype, g in iter_atoms(model, "at"):
@@ -240,7 +254,12 @@ def _design_from_model(task: Task, model: tuple, instances: list[tuple[str, str,
     brackets = []
     connections = []
     for b in task.brackets:
-        for k, members in enumerate(sorted(by_type.get(b.name, []), key=lambda ms: [(index[m[0]], ap_index[m]) for m in ms]), 1):
+        for k, members in enumerate(
+            sorted(
+                by_type.get(b.name, []), key=lambda ms: [(index[m[0]], ap_index[m]) for m in ms]
+            ),
+            1,
+        ):
             bname = f"{b.name}{k}"
             brackets.append((bname, b.name))
             for inst, ap in members:
@@ -250,7 +269,9 @@ def _design_from_model(task: Task, model: tuple, instances: list[tuple[str, str,
 
 
 def _canonical_text(d: Design) -> str:
-    return "\n".join(sorted(f"{c.bracket}:{c.slot}:{c.component}.{c.attach_point}" for c in d.connections))
+    return "\n".join(
+        sorted(f"{c.bracket}:{c.slot}:{c.component}.{c.attach_point}" for c in d.connections)
+    )
 
 
 def derive_designs(
@@ -286,13 +307,14 @@ def derive_designs(
         h = nx.weisfeiler_lehman_graph_hash(g, node_attr="label", edge_attr="label", iterations=4)
         bucket = classes[h]
         if any(
-            nx.is_isomorphic(g, g2, node_match=_same_label, edge_match=_same_label) for _d2, g2 in bucket
+            nx.is_isomorphic(g, g2, node_match=_same_label, edge_match=_same_label)
+            for _d2, g2 in bucket
         ):
             continue
         bucket.append((d, g))
         reps.append(d)
     reps.sort(key=_canonical_text)
-    complete = out.exhausted and len(out.models) < limit if limit else out.exhausted
+    complete = out.exhausted
     status = "unique" if len(reps) == 1 and complete else "ambiguous"
     reason = ""
     if status == "ambiguous":

@@ -19,7 +19,14 @@ Matrix3 = tuple[Vec3, Vec3, Vec3]
 def rotation_from_rpy(rpy_deg: Vec3) -> Matrix3:
     """The rotation matrix of roll, pitch, yaw (degrees) about fixed x, y, z: Rz Ry Rx."""
     r, p, y = (math.radians(a) for a in rpy_deg)
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(r),
+        math.sin(r),
+        math.cos(p),
+        math.sin(p),
+        math.cos(y),
+        math.sin(y),
+    )
     return (
         (cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
         (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),

@@ -64,9 +64,17 @@ class Recipe:
         return {
             "id": self.id,
             "hosts": {b: h for b, h in self.hosts},
-            "elements": [{"id": e.id, "body": e.body, "kind": e.kind, "brackets": list(e.brackets)} for e in self.elements],
+            "elements": [
+                {"id": e.id, "body": e.body, "kind": e.kind, "brackets": list(e.brackets)}
+                for e in self.elements
+            ],
             "assemblies": [
-                {"bracket": a.bracket, "slot": a.slot, "attach_point": a.attach_point, "elements": list(a.elements)}
+                {
+                    "bracket": a.bracket,
+                    "slot": a.slot,
+                    "attach_point": a.attach_point,
+                    "elements": list(a.elements),
+                }
                 for a in self.assemblies
             ],
         }
@@ -118,7 +126,9 @@ def recipe_facts(task: Task, design: Design) -> list[str]:
     """The input facts of ``recipes.lp`` (see doc.lp)."""
     facts = [fact("component", n, k) for n, k, _c in design.components]
     facts += [fact("bracket", n, t) for n, t in design.brackets]
-    facts += [fact("joins", c.bracket, c.slot, c.component, c.attach_point) for c in design.connections]
+    facts += [
+        fact("joins", c.bracket, c.slot, c.component, c.attach_point) for c in design.connections
+    ]
     if task.parts_mode == "manual":
         facts.append(fact("manual"))
         for i, part in enumerate(task.allowed_parts):
@@ -136,7 +146,11 @@ def _program(task: Task, design: Design, rules: Sequence[str | Path]) -> Program
 
 
 def _assumptions(prog: Program) -> list[Atom]:
-    return prog.assumption_atoms("_rule") + prog.assumption_atoms("_need") + prog.assumption_atoms("_part_ok")
+    return (
+        prog.assumption_atoms("_rule")
+        + prog.assumption_atoms("_need")
+        + prog.assumption_atoms("_part_ok")
+    )
 
 
 def enumerate_recipes(
@@ -167,7 +181,17 @@ def enumerate_recipes(
     out = prog.solve(limit=limit, assumptions=assumptions, on_model=tick)
     if not out.satisfiable:
         words = explain(task, design, rules, out)
-        return RecipeResult("none", (), 0, 0, 0, False, out.optimal_only, "no recipe: " + "; ".join(words), tuple(words))
+        return RecipeResult(
+            "none",
+            (),
+            0,
+            0,
+            0,
+            False,
+            out.optimal_only,
+            "no recipe: " + "; ".join(words),
+            tuple(words),
+        )
     recipes = []
     for model in out.models:
         hosts = {str(b): str(h) for b, h in iter_atoms(model, "host")}
@@ -180,10 +204,20 @@ def enumerate_recipes(
     else:
         exact = n if finished else None
     truncated = not finished
-    return RecipeResult("ok", tuple(recipes), exact, exact if exact is not None else n, n, truncated, out.optimal_only)
+    return RecipeResult(
+        "ok",
+        tuple(recipes),
+        exact,
+        exact if exact is not None else n,
+        n,
+        truncated,
+        out.optimal_only,
+    )
 
 
-def explain(task: Task, design: Design, rules: Sequence[str | Path], first: SolveOutcome) -> list[str]:
+def explain(
+    task: Task, design: Design, rules: Sequence[str | Path], first: SolveOutcome
+) -> list[str]:
     """Why no recipe exists: a minimal set of rules, brackets and parts, in words.
 
     Starts from clingo's core of failed assumptions and drops each member whose

@@ -35,7 +35,9 @@ CONTRACT = {
     ("allowed_host", 2),
 }
 
-_LOCATION = re.compile(r"^(?P<file>.*?):(?P<line>\d+):(?P<col>\d+)(?:-\d+(?::\d+)?)?: (?P<msg>.*)$", re.S)
+_LOCATION = re.compile(
+    r"^(?P<file>.*?):(?P<line>\d+):(?P<col>\d+)(?:-\d+(?::\d+)?)?: (?P<msg>.*)$", re.S
+)
 
 
 def rule_text(name: str) -> str:
@@ -101,7 +103,9 @@ class _Collector:
 class Program:
     """A clingo control with packaged rules, facts and (transformed) user rules."""
 
-    def __init__(self, rule_files: Sequence[str], facts: Iterable[str], args: Sequence[str] = ()) -> None:
+    def __init__(
+        self, rule_files: Sequence[str], facts: Iterable[str], args: Sequence[str] = ()
+    ) -> None:
         self._log = _Collector()
         self._ctl = clingo.Control(["--warn=none", *args], logger=self._log, message_limit=50)
         for name in rule_files:
@@ -147,9 +151,16 @@ class Program:
 
         def visit(node: Any, in_head: bool) -> None:
             if isinstance(node, cast.AST):
-                if node.ast_type == cast.ASTType.SymbolicAtom and node.symbol.ast_type == cast.ASTType.Function:
+                if (
+                    node.ast_type == cast.ASTType.SymbolicAtom
+                    and node.symbol.ast_type == cast.ASTType.Function
+                ):
                     sig = (node.symbol.name, len(node.symbol.arguments))
-                    (heads.add(sig) if in_head else used.append((*sig, node.symbol.location.begin.line)))
+                    (
+                        heads.add(sig)
+                        if in_head
+                        else used.append((*sig, node.symbol.location.begin.line))
+                    )
                     return
                 for key in node.child_keys:
                     child = getattr(node, key)
@@ -166,7 +177,9 @@ class Program:
                 visit(stm, False)
         for name, arity, line in used:
             if name.startswith("_"):
-                raise RuleFileError(path, line, f"{name}/{arity}: names starting with _ are reserved")
+                raise RuleFileError(
+                    path, line, f"{name}/{arity}: names starting with _ are reserved"
+                )
             if (name, arity) not in CONTRACT and (name, arity) not in heads:
                 raise RuleFileError(
                     path,
@@ -199,7 +212,9 @@ class Program:
         guard = cast.Literal(
             loc,
             cast.Sign.NoSign,
-            cast.SymbolicAtom(cast.Function(loc, "_rule", [cast.SymbolicTerm(loc, clingo.Number(k))], False)),
+            cast.SymbolicAtom(
+                cast.Function(loc, "_rule", [cast.SymbolicTerm(loc, clingo.Number(k))], False)
+            ),
         )
         return stm.update(body=[*stm.body, guard])
 
@@ -208,7 +223,9 @@ class Program:
         try:
             self._ctl.ground([("base", [])])
         except RuntimeError:
-            raise _rule_error(self._user_paths[-1] if self._user_paths else "<rules>", self._log.messages) from None
+            raise _rule_error(
+                self._user_paths[-1] if self._user_paths else "<rules>", self._log.messages
+            ) from None
 
     def assumption_atoms(self, name: str) -> list[Atom]:
         """The externals called ``name`` that grounding produced."""
@@ -243,7 +260,10 @@ class Program:
             if self.has_preferences and not model.optimality_proven:
                 return
             atoms = tuple(
-                sorted((s.name, tuple(_value(a) for a in s.arguments)) for s in model.symbols(shown=True))
+                sorted(
+                    (s.name, tuple(_value(a) for a in s.arguments))
+                    for s in model.symbols(shown=True)
+                )
             )
             models.append(atoms)
             if on_model is not None:
@@ -259,13 +279,19 @@ class Program:
                     by_lit[sa.literal] = a
             failed = sorted({by_lit[x] for x in core if x in by_lit})
         return SolveOutcome(
-            tuple(models), bool(result.exhausted), bool(result.satisfiable), tuple(failed), self.has_preferences
+            tuple(models),
+            bool(result.exhausted),
+            bool(result.satisfiable),
+            tuple(failed),
+            self.has_preferences,
         )
 
 
 def _symbol(atom: Atom) -> clingo.Symbol:
     name, args = atom
-    return clingo.Function(name, [clingo.Number(a) if isinstance(a, int) else clingo.String(a) for a in args])
+    return clingo.Function(
+        name, [clingo.Number(a) if isinstance(a, int) else clingo.String(a) for a in args]
+    )
 
 
 def _rule_error(path: str, messages: list[tuple[clingo.MessageCode, str]]) -> RuleFileError:

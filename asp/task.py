@@ -272,7 +272,9 @@ class _Reader:
     def known(self, doc: dict[str, Any], keys: tuple[str, ...], where: str) -> None:
         for k in doc:
             if k not in keys:
-                raise self.fail(_join(where, k), f"unknown field (expected one of {', '.join(keys)})")
+                raise self.fail(
+                    _join(where, k), f"unknown field (expected one of {', '.join(keys)})"
+                )
 
     def name(self, value: Any, where: str) -> str:
         if not isinstance(value, str) or not NAME_RE.match(value):
@@ -280,7 +282,11 @@ class _Reader:
         return value
 
     def number(self, value: Any, where: str, positive: bool = False) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not math.isfinite(value)
+        ):
             raise self.fail(where, f"expected a number, found {_type_name(value)} {value!r}")
         if positive and value <= 0:
             raise self.fail(where, f"expected a positive number, found {value!r}")
@@ -407,8 +413,12 @@ def parse_task(doc: Any, path: str = "<task>") -> Task:
     snames = {s.name for s in screws}
     for nm in kinds.keys() & btypes.keys() | kinds.keys() & snames | btypes.keys() & snames:
         raise r.fail("", f"{nm!r} names two different things (component, bracket or screw)")
-    screw_rules = _screw_rules(r, r.seq(doc.get("screw_rules", []) or [], "screw_rules"), btypes, snames)
-    configurations = _configurations(r, r.seq(r.req(doc, "configurations", ""), "configurations"), kinds, btypes)
+    screw_rules = _screw_rules(
+        r, r.seq(doc.get("screw_rules", []) or [], "screw_rules"), btypes, snames
+    )
+    configurations = _configurations(
+        r, r.seq(r.req(doc, "configurations", ""), "configurations"), kinds, btypes
+    )
     layout = _layout(r, doc.get("layout"), kinds, configurations)
     parts_mode, allowed = _parts(r, doc.get("parts"), kinds)
     operations = _operations(r, doc.get("operations"), kinds, btypes)
@@ -418,7 +428,9 @@ def parse_task(doc: Any, path: str = "<task>") -> Task:
     for item, n in bom_doc.items():
         where = f"bill_of_materials.{item}"
         if item not in kinds and item not in btypes and item not in snames:
-            raise r.fail(where, f"unknown item {item!r} (not a component, bracket or screw of this file)")
+            raise r.fail(
+                where, f"unknown item {item!r} (not a component, bracket or screw of this file)"
+            )
         bom.append((item, r.count(n, where)))
 
     task = Task(
@@ -450,10 +462,14 @@ def _components(r: _Reader, doc: dict[str, Any]) -> tuple[ComponentKind, ...]:
         where = f"components.{cname}"
         r.name(cname, where)
         cdoc = r.mapping(cdoc, where)
-        r.known(cdoc, ("shape", "length", "diameter", "size", "attach_points", "description"), where)
+        r.known(
+            cdoc, ("shape", "length", "diameter", "size", "attach_points", "description"), where
+        )
         shape = r.req(cdoc, "shape", where)
         if shape not in SHAPES:
-            raise r.fail(f"{where}.shape", f"unknown shape {shape!r} (expected one of {', '.join(SHAPES)})")
+            raise r.fail(
+                f"{where}.shape", f"unknown shape {shape!r} (expected one of {', '.join(SHAPES)})"
+            )
         if shape == "dowel":
             dims: tuple[float, ...] = (
                 r.number(r.req(cdoc, "length", where), f"{where}.length", positive=True),
@@ -465,7 +481,9 @@ def _components(r: _Reader, doc: dict[str, Any]) -> tuple[ComponentKind, ...]:
                 if v <= 0:
                     raise r.fail(f"{where}.size[{i}]", f"expected a positive length, found {v}")
             if size[0] < size[1]:
-                raise r.fail(f"{where}.size", "x runs along the long side: give the longer length first")
+                raise r.fail(
+                    f"{where}.size", "x runs along the long side: give the longer length first"
+                )
             dims = size
         points = list(default_attach_points(shape, dims))
         extra = r.mapping(cdoc.get("attach_points", {}) or {}, f"{where}.attach_points")
@@ -523,7 +541,9 @@ def _screws(r: _Reader, doc: dict[str, Any]) -> tuple[ScrewType, ...]:
         r.name(sname, where)
         sdoc = r.mapping(sdoc, where)
         r.known(sdoc, ("length", "description"), where)
-        out.append(ScrewType(sname, r.number(r.req(sdoc, "length", where), f"{where}.length", True)))
+        out.append(
+            ScrewType(sname, r.number(r.req(sdoc, "length", where), f"{where}.length", True))
+        )
     return tuple(out)
 
 
@@ -593,8 +613,14 @@ def _configurations(
                 names = ", ".join(x.name for x in btypes[b].slots)
                 raise r.fail(f"{aw}.slot", f"bracket {b} has no slot {s!r} (it has {names})")
             if not _takes(slot, kind):
-                raise r.fail(f"{aw}.slot", f"slot {b} {s} takes a {slot.takes}, not a {kind.shape} ({comp})")
-            ins = r.vec3(adoc["insertion"], f"{aw}.insertion", unit=True) if "insertion" in adoc else ap.insertion
+                raise r.fail(
+                    f"{aw}.slot", f"slot {b} {s} takes a {slot.takes}, not a {kind.shape} ({comp})"
+                )
+            ins = (
+                r.vec3(adoc["insertion"], f"{aw}.insertion", unit=True)
+                if "insertion" in adoc
+                else ap.insertion
+            )
             specs.append(AttachSpec(aname, b, s, ins))
         if not specs:
             raise r.fail(f"{where}.attach", "a configuration attaches at least one bracket")
@@ -618,7 +644,9 @@ def _layout(
         if comp not in kinds:
             raise r.fail(f"{where}.component", f"unknown component kind {comp!r}")
         cfg = pdoc.get("configuration")
-        if cfg is not None and not any(c.name == cfg and c.component == comp for c in configurations):
+        if cfg is not None and not any(
+            c.name == cfg and c.component == comp for c in configurations
+        ):
             raise r.fail(f"{where}.configuration", f"no configuration {cfg!r} of {comp}")
         out.append(
             Placement(
@@ -681,10 +709,17 @@ def _operations(
     for i, tdoc in enumerate(r.seq(doc.get("templates", []) or [], "operations.templates")):
         where = f"operations.templates[{i}]"
         tdoc = r.mapping(tdoc, where)
-        r.known(tdoc, ("kind", "agents", "bracket", "slot", "component", "where", "joint", "source"), where)
+        r.known(
+            tdoc,
+            ("kind", "agents", "bracket", "slot", "component", "where", "joint", "source"),
+            where,
+        )
         kind = r.req(tdoc, "kind", where)
         if kind not in OPERATION_KINDS:
-            raise r.fail(f"{where}.kind", f"unknown operation kind {kind!r} (expected one of {', '.join(OPERATION_KINDS)})")
+            raise r.fail(
+                f"{where}.kind",
+                f"unknown operation kind {kind!r} (expected one of {', '.join(OPERATION_KINDS)})",
+            )
         b = tdoc.get("bracket")
         if b is not None and b not in btypes:
             raise r.fail(f"{where}.bracket", f"unknown bracket {b!r}")
@@ -727,7 +762,9 @@ def _check_stock(r: _Reader, task: Task) -> list[str]:
     for item, have in task.bill_of_materials:
         n = needs.get(item, 0)
         if have > n:
-            warnings.append(f"{task.path}: bill_of_materials.{item}: {have - n} surplus (uses {n} of {have})")
+            warnings.append(
+                f"{task.path}: bill_of_materials.{item}: {have - n} surplus (uses {n} of {have})"
+            )
     return warnings
 
 
@@ -759,17 +796,22 @@ def to_document(task: Task) -> dict[str, Any]:
         else:
             entry["size"] = list(c.dimensions)
         entry["attach_points"] = {
-            a.name: {"position": list(a.position), "insertion": list(a.insertion)} for a in c.attach_points
+            a.name: {"position": list(a.position), "insertion": list(a.insertion)}
+            for a in c.attach_points
         }
         comps[c.name] = entry
     doc["components"] = comps
     doc["brackets"] = {
-        b.name: {"size": list(b.size), "slots": {s.name: {"takes": s.takes, "count": s.count} for s in b.slots}}
+        b.name: {
+            "size": list(b.size),
+            "slots": {s.name: {"takes": s.takes, "count": s.count} for s in b.slots},
+        }
         for b in task.brackets
     }
     doc["screws"] = {s.name: {"length": s.length} for s in task.screws}
     doc["screw_rules"] = [
-        {"bracket": r.bracket, "slot": r.slot, "screw": r.screw, "count": r.count} for r in task.screw_rules
+        {"bracket": r.bracket, "slot": r.slot, "screw": r.screw, "count": r.count}
+        for r in task.screw_rules
     ]
     doc["bill_of_materials"] = dict(task.bill_of_materials)
     doc["configurations"] = [
@@ -778,7 +820,11 @@ def to_document(task: Task) -> dict[str, Any]:
             "component": c.component,
             "recurrence": c.recurrence,
             "attach": {
-                s.attach_point: {"bracket": s.bracket, "slot": s.slot, "insertion": list(s.insertion)}
+                s.attach_point: {
+                    "bracket": s.bracket,
+                    "slot": s.slot,
+                    "insertion": list(s.insertion),
+                }
                 for s in c.attach
             },
         }
@@ -797,7 +843,9 @@ def to_document(task: Task) -> dict[str, Any]:
     if task.parts_mode == "manual":
         doc["parts"] = {
             "mode": "manual",
-            "allowed": [{"component": a.component, "hosts": list(a.hosts)} for a in task.allowed_parts],
+            "allowed": [
+                {"component": a.component, "hosts": list(a.hosts)} for a in task.allowed_parts
+            ],
         }
     doc["operations"] = {
         "defaults": False,

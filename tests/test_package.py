@@ -16,7 +16,18 @@ ROOT = Path(__file__).resolve().parent.parent
 def wheel(tmp_path_factory: pytest.TempPathFactory) -> zipfile.ZipFile:
     out = tmp_path_factory.mktemp("wheel")
     subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(out), str(ROOT)],
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "-q",
+            "-w",
+            str(out),
+            str(ROOT),
+        ],
         check=True,
         capture_output=True,
     )
@@ -35,10 +46,16 @@ def test_wheel_contains_packages_and_rules(wheel: zipfile.ZipFile) -> None:
 
 def test_tmp_is_not_ignored_by_git() -> None:
     result = subprocess.run(["git", "check-ignore", "-q", "tmp/cli.py"], cwd=ROOT)
-    assert result.returncode == 1, "tmp/ is the task-and-motion planning package; it must be tracked"
+    assert result.returncode == 1, (
+        "tmp/ is the task-and-motion planning package; it must be tracked"
+    )
 
 
 def test_console_script_runs() -> None:
-    result = subprocess.run([sys.executable, "-m", "tmp.cli", "check", str(ROOT / "tasks" / "table.yaml")], capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "tmp.cli", "check", str(ROOT / "tasks" / "table.yaml")],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 0
     assert "task table: ok" in result.stdout

@@ -35,19 +35,37 @@ class _UsageError(Exception):
 def _parser() -> _Parser:
     common = _Parser(add_help=False)
     common.add_argument("--quiet", "-q", action="store_true", help="no progress on stderr")
-    p = _Parser(prog="coassembly", description="Declarative task-and-motion planning for human-robot assembly.")
+    p = _Parser(
+        prog="coassembly",
+        description="Declarative task-and-motion planning for human-robot assembly.",
+    )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     c = sub.add_parser("check", parents=[common], help="validate task files and summarise them")
     c.add_argument("tasks", nargs="+", metavar="TASK")
     c.set_defaults(run=_cmd_check)
 
-    r = sub.add_parser("recipes", parents=[common], help="derive the design and enumerate the recipes")
+    r = sub.add_parser(
+        "recipes", parents=[common], help="derive the design and enumerate the recipes"
+    )
     r.add_argument("task", metavar="TASK")
     r.add_argument("--json", action="store_true", help="one JSON document on stdout")
-    r.add_argument("--limit", type=_nonnegative, default=None, help="stop after N recipes (0: all; default 2000)")
-    r.add_argument("--rules", action="append", default=[], metavar="FILE.lp", help="user rules (repeatable)")
-    r.add_argument("--design", type=_positive, default=None, metavar="N", help="pick design N when several exist")
+    r.add_argument(
+        "--limit",
+        type=_nonnegative,
+        default=None,
+        help="stop after N recipes (0: all; default 2000)",
+    )
+    r.add_argument(
+        "--rules", action="append", default=[], metavar="FILE.lp", help="user rules (repeatable)"
+    )
+    r.add_argument(
+        "--design",
+        type=_positive,
+        default=None,
+        metavar="N",
+        help="pick design N when several exist",
+    )
     r.set_defaults(run=_cmd_recipes)
     return p
 
@@ -107,7 +125,9 @@ def _cmd_check(args: argparse.Namespace, progress: Progress) -> int:
 def _summary(task: Any) -> str:
     needs = task.needs()
     structural = ", ".join(f"{needs.get(c.name, 0)} {c.name}" for c in task.components)
-    brackets = ", ".join(f"{needs.get(b.name, 0)} {b.name}" for b in task.brackets if needs.get(b.name))
+    brackets = ", ".join(
+        f"{needs.get(b.name, 0)} {b.name}" for b in task.brackets if needs.get(b.name)
+    )
     screws = ", ".join(f"{needs.get(s.name, 0)} {s.name}" for s in task.screws if needs.get(s.name))
     points = sum(len(c.attach) * c.recurrence for c in task.configurations)
     lines = [
@@ -194,12 +214,21 @@ def _designs_json(task: Any, designs: Any, reason: str) -> dict[str, Any]:
         "reason": reason,
         "design_list": [
             {
-                "components": [{"name": n, "kind": k, "configuration": c} for n, k, c in d.components],
+                "components": [
+                    {"name": n, "kind": k, "configuration": c} for n, k, c in d.components
+                ],
                 "brackets": [
                     {
                         "name": b,
                         "type": t,
-                        "joins": [{"component": c.component, "attach_point": c.attach_point, "slot": c.slot} for c in d.joined(b)],
+                        "joins": [
+                            {
+                                "component": c.component,
+                                "attach_point": c.attach_point,
+                                "slot": c.slot,
+                            }
+                            for c in d.joined(b)
+                        ],
                     }
                     for b, t in d.brackets
                 ],
@@ -221,9 +250,13 @@ def _print_recipes(task: Any, design: Any, result: Any) -> None:
         + (" (optimal under the rules' preferences)" if result.optimal_only else "")
     )
     if result.truncated:
-        print(f"  listing the first {result.enumerated} (--limit); the count is {'exact' if result.count is not None else 'a lower bound'}")
+        print(
+            f"  listing the first {result.enumerated} (--limit); the count is {'exact' if result.count is not None else 'a lower bound'}"
+        )
     for r in result.recipes:
-        elems = " | ".join(e.body + (" + " + ", ".join(e.brackets) if e.brackets else "") for e in r.elements)
+        elems = " | ".join(
+            e.body + (" + " + ", ".join(e.brackets) if e.brackets else "") for e in r.elements
+        )
         print(f"{r.id}: {len(r.elements)} elements, {len(r.assemblies)} assemblies")
         print(f"  elements    {elems}")
         asm = ", ".join(f"{a.bracket}: {a.elements[0]}-{a.elements[1]}" for a in r.assemblies)

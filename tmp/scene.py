@@ -101,7 +101,9 @@ def load_scene(path: str | Path = DEFAULT_SCENE) -> Scene:
         if not isinstance(an, str) or not an:
             raise SceneFileError(p, where + ".name", "expected a non-empty string")
         if ak not in AGENT_KINDS:
-            raise SceneFileError(p, where + ".kind", f"expected one of {', '.join(AGENT_KINDS)}, found {ak!r}")
+            raise SceneFileError(
+                p, where + ".kind", f"expected one of {', '.join(AGENT_KINDS)}, found {ak!r}"
+            )
         if any(x.name == an for x in agents):
             raise SceneFileError(p, where + ".name", f"duplicate agent {an!r}")
         agents.append(Agent(an, ak))

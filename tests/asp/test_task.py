@@ -19,7 +19,9 @@ SHIPPED = sorted((ROOT / "tasks").glob("*.yaml")) + sorted((ROOT / "tasks" / "ti
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
 def test_shipped_task_loads_and_round_trips(path: Path) -> None:
     task = load_task(path)
-    again = parse_task(yaml.safe_load(yaml.safe_dump(to_document(task), sort_keys=False)), task.path)
+    again = parse_task(
+        yaml.safe_load(yaml.safe_dump(to_document(task), sort_keys=False)), task.path
+    )
     assert again == task
 
 
@@ -27,14 +29,48 @@ def test_shipped_task_loads_and_round_trips(path: Path) -> None:
     ("name", "needs"),
     [
         ("table", {"dowel_6in": 4, "panel_6x8": 1, "T": 4, "F": 4, "screw_1_2": 8, "screw_1_4": 8}),
-        ("shelf", {"dowel_6in": 8, "panel_6x8": 2, "T": 4, "S90": 4, "F": 4, "screw_1_2": 16, "screw_1_4": 16}),
+        (
+            "shelf",
+            {
+                "dowel_6in": 8,
+                "panel_6x8": 2,
+                "T": 4,
+                "S90": 4,
+                "F": 4,
+                "screw_1_2": 16,
+                "screw_1_4": 16,
+            },
+        ),
         (
             "chair",
-            {"dowel_6in": 6, "dowel_6_75in": 1, "panel_6x8": 1, "panel_6_75x2_5": 1, "T": 2, "F": 4, "CL": 1, "CR": 1, "CB": 2, "screw_1_2": 14, "screw_1_4": 12},
+            {
+                "dowel_6in": 6,
+                "dowel_6_75in": 1,
+                "panel_6x8": 1,
+                "panel_6_75x2_5": 1,
+                "T": 2,
+                "F": 4,
+                "CL": 1,
+                "CR": 1,
+                "CB": 2,
+                "screw_1_2": 14,
+                "screw_1_4": 12,
+            },
         ),
         (
             "console",
-            {"dowel_6in": 24, "panel_6x8": 6, "panel_6x16": 2, "T": 4, "T180": 4, "F": 8, "S90": 12, "S180": 4, "screw_1_2": 44, "screw_1_4": 48},
+            {
+                "dowel_6in": 24,
+                "panel_6x8": 6,
+                "panel_6x16": 2,
+                "T": 4,
+                "T180": 4,
+                "F": 8,
+                "S90": 12,
+                "S180": 4,
+                "screw_1_2": 44,
+                "screw_1_4": 48,
+            },
         ),
     ],
 )
@@ -63,7 +99,12 @@ def test_frames_and_attach_points() -> None:
     assert ne.position == pytest.approx((0.1016, 0.0762, 0))
     assert math.hypot(*ne.insertion) == pytest.approx(1)
     assert ne.insertion[0] > 0 and ne.insertion[1] > 0
-    assert {a.name for a in panel.attach_points} == {"corner_ne", "corner_nw", "corner_sw", "corner_se"}
+    assert {a.name for a in panel.attach_points} == {
+        "corner_ne",
+        "corner_nw",
+        "corner_sw",
+        "corner_se",
+    }
 
 
 def _table_doc() -> dict:
@@ -89,28 +130,85 @@ def _mutate(path: str, value: object) -> dict:
 _DELETE = object()
 
 BAD = [
-    ("wrong-type-count", _mutate("bill_of_materials.T", "four"), "bill_of_materials.T", "whole number"),
+    (
+        "wrong-type-count",
+        _mutate("bill_of_materials.T", "four"),
+        "bill_of_materials.T",
+        "whole number",
+    ),
     ("negative-count", _mutate("bill_of_materials.F", -1), "bill_of_materials.F", "negative"),
     ("shortage", _mutate("bill_of_materials.T", 3), "bill_of_materials.T", "shortage"),
     ("missing-field", _mutate("components", _DELETE), "components", "missing required field"),
-    ("unknown-bracket", _mutate("configurations.0.attach.corner_ne.bracket", "T90"), "configurations[0].attach.corner_ne.bracket", "unknown bracket"),
-    ("unknown-kind", _mutate("configurations.1.component", "dowel_7in"), "configurations[1].component", "unknown component"),
-    ("unknown-slot", _mutate("configurations.0.attach.corner_ne.slot", "edge"), "configurations[0].attach.corner_ne.slot", "no slot"),
-    ("unknown-attach-point", _mutate("configurations.1.attach.middle", {"bracket": "T", "slot": "socket"}), "configurations[1].attach.middle", "no attach point"),
-    ("layout-unknown-kind", _mutate("layout.P.component", "panel_9x9"), "layout.P.component", "unknown component"),
-    ("wrong-slot-kind", _mutate("configurations.1.attach.top.slot", "corner"), "configurations[1].attach.top.slot", "takes a panel"),
-    ("bad-slot-name", _mutate("brackets.T.slots", {"plug": {"takes": "dowel"}}), "brackets.T.slots.plug", "unknown slot name"),
-    ("bad-shape", _mutate("components.dowel_6in.shape", "sphere"), "components.dowel_6in.shape", "unknown shape"),
+    (
+        "unknown-bracket",
+        _mutate("configurations.0.attach.corner_ne.bracket", "T90"),
+        "configurations[0].attach.corner_ne.bracket",
+        "unknown bracket",
+    ),
+    (
+        "unknown-kind",
+        _mutate("configurations.1.component", "dowel_7in"),
+        "configurations[1].component",
+        "unknown component",
+    ),
+    (
+        "unknown-slot",
+        _mutate("configurations.0.attach.corner_ne.slot", "edge"),
+        "configurations[0].attach.corner_ne.slot",
+        "no slot",
+    ),
+    (
+        "unknown-attach-point",
+        _mutate("configurations.1.attach.middle", {"bracket": "T", "slot": "socket"}),
+        "configurations[1].attach.middle",
+        "no attach point",
+    ),
+    (
+        "layout-unknown-kind",
+        _mutate("layout.P.component", "panel_9x9"),
+        "layout.P.component",
+        "unknown component",
+    ),
+    (
+        "wrong-slot-kind",
+        _mutate("configurations.1.attach.top.slot", "corner"),
+        "configurations[1].attach.top.slot",
+        "takes a panel",
+    ),
+    (
+        "bad-slot-name",
+        _mutate("brackets.T.slots", {"plug": {"takes": "dowel"}}),
+        "brackets.T.slots.plug",
+        "unknown slot name",
+    ),
+    (
+        "bad-shape",
+        _mutate("components.dowel_6in.shape", "sphere"),
+        "components.dowel_6in.shape",
+        "unknown shape",
+    ),
     ("unknown-field", _mutate("tolerence", 0.01), "tolerence", "unknown field"),
     ("vector-length", _mutate("layout.P.xyz", [0, 0]), "layout.P.xyz", "expected 3 numbers"),
-    ("screw-rule-unknown-screw", _mutate("screw_rules.0.screw", "nail"), "screw_rules[0].screw", "unknown screw"),
+    (
+        "screw-rule-unknown-screw",
+        _mutate("screw_rules.0.screw", "nail"),
+        "screw_rules[0].screw",
+        "unknown screw",
+    ),
     ("layout-count", _mutate("layout.D_4", _DELETE), "layout", "places 3 dowel_6in"),
-    ("bad-operation-kind", _mutate("operations", {"templates": [{"kind": "weld", "agents": {"robot": 1}}]}), "operations.templates[0].kind", "unknown operation kind"),
+    (
+        "bad-operation-kind",
+        _mutate("operations", {"templates": [{"kind": "weld", "agents": {"robot": 1}}]}),
+        "operations.templates[0].kind",
+        "unknown operation kind",
+    ),
 ]
 
 
 @pytest.mark.parametrize(("case", "doc", "field", "words"), BAD, ids=[b[0] for b in BAD])
-def test_bad_task_exits_2_naming_the_field(tmp_path: Path, capsys: pytest.CaptureFixture[str], case: str, doc: dict, field: str, words: str) -> None:
+def test_bad_task_exits_2_naming_the_field(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], case: str, doc: dict, field: str, words: str
+) -> None:
     path = tmp_path / f"{case}.yaml"
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
     with pytest.raises(TaskFileError, match=words):
@@ -129,7 +227,9 @@ def test_bad_task_exits_2_naming_the_field(tmp_path: Path, capsys: pytest.Captur
         ("empty", "", "empty"),
     ],
 )
-def test_unreadable_task_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str], case: str, text: str, words: str) -> None:
+def test_unreadable_task_exits_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], case: str, text: str, words: str
+) -> None:
     path = tmp_path / f"{case}.yaml"
     path.write_text(text)
     assert main(["check", str(path)]) == 2
