@@ -16,11 +16,19 @@ from __future__ import annotations
 import hashlib
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from asp.design import Design
 from asp.solver import Atom, Program, SolveOutcome, fact, iter_atoms
+from asp.strategies import (
+    automorphisms,
+    count_strategies,
+    lex_leader_facts,
+    rule_names,
+    rule_preserving,
+    strategy_id,
+)
 from asp.task import Task
 
 DEFAULT_LIMIT = 2000
@@ -54,6 +62,7 @@ class Recipe:
     hosts: tuple[tuple[str, str], ...]  # (bracket, host), sorted by bracket
     elements: tuple[Element, ...]
     assemblies: tuple[Assembly, ...]
+    strategy: str = ""  # the strategy id, the same for every recipe of one strategy
 
     def host_of(self, bracket: str) -> str:
         """The component hosting ``bracket``."""
@@ -63,6 +72,7 @@ class Recipe:
         """The JSON form documented in docs/outputs.md."""
         return {
             "id": self.id,
+            "strategy": self.strategy,
             "hosts": {b: h for b, h in self.hosts},
             "elements": [
                 {"id": e.id, "body": e.body, "kind": e.kind, "brackets": list(e.brackets)}
@@ -120,6 +130,10 @@ class RecipeResult:
     optimal_only: bool = False
     reason: str = ""
     core: tuple[str, ...] = ()
+    distinct: int | None = None  # strategies: exact, or None when unknown
+    automorphisms: int = 1  # the order of the design's automorphism group
+    symmetry_used: int = 1  # the automorphisms that also keep the rules
+    symmetry_note: str = ""
 
 
 def recipe_facts(task: Task, design: Design) -> list[str]:
@@ -138,8 +152,11 @@ def recipe_facts(task: Task, design: Design) -> list[str]:
     return facts
 
 
-def _program(task: Task, design: Design, rules: Sequence[str | Path]) -> Program:
-    prog = Program(["recipes.lp"], recipe_facts(task, design))
+def _program(
+    task: Task, design: Design, rules: Sequence[str | Path], extra: Sequence[str] = ()
+) -> Program:
+    files = ["recipes.lp", "distinct.lp"] if extra else ["recipes.lp"]
+    prog = Program(files, [*recipe_facts(task, design), *extra])
     prog.add_user_rules(rules)
     prog.ground()
     return prog
@@ -159,19 +176,33 @@ def enumerate_recipes(
     rules: Sequence[str | Path] = (),
     limit: int = DEFAULT_LIMIT,
     progress: Callable[[str], None] | None = None,
+    distinct: bool = False,
 ) -> RecipeResult:
     """Enumerate recipes of a design under the task's part mode and the user's rules.
 
     Stops after ``limit`` recipes (0: no limit). Without rules and in automatic part
-    mode the count is exact without enumerating (a product over brackets); otherwise it
-    is exact only when the enumeration finishes.
+    mode the counts are exact without enumerating (recipes: a product over brackets;
+    strategies: Burnside's lemma); otherwise they are exact only when the enumeration
+    finishes. With ``distinct``, one recipe per strategy is enumerated, the symmetry
+    broken inside clingo by lex-leader constraints over the automorphisms that keep the
+    rules.
 
     Raises
     ------
     RuleFileError
         When a rule file is missing, does not parse, or uses undefined predicates.
     """
-    prog = _program(task, design, rules)
+    group = automorphisms(design)
+    named = rule_names(rules) | {a for p in task.allowed_parts for a in p.hosts}
+    kept = rule_preserving(design, group, named)
+    note = ""
+    if len(kept) < len(group):
+        note = (
+            f"the rules name particular components, brackets or attach points: symmetry breaking uses "
+            f"the {len(kept)} of the design's {len(group)} automorphisms that keep them"
+        )
+    extra = lex_leader_facts(design, kept) if distinct and len(kept) > 1 else []
+    prog = _program(task, design, rules, extra)
     assumptions = _assumptions(prog)
 
     def tick(n: int) -> None:
@@ -179,6 +210,7 @@ def enumerate_recipes(
             progress(f"recipes: {n} enumerated")
 
     out = prog.solve(limit=limit, assumptions=assumptions, on_model=tick)
+    common = {"automorphisms": len(group), "symmetry_used": len(kept), "symmetry_note": note}
     if not out.satisfiable:
         words = explain(task, design, rules, out)
         return RecipeResult(
@@ -191,27 +223,38 @@ def enumerate_recipes(
             out.optimal_only,
             "no recipe: " + "; ".join(words),
             tuple(words),
+            0,
+            **common,
         )
     recipes = []
     for model in out.models:
         hosts = {str(b): str(h) for b, h in iter_atoms(model, "host")}
-        recipes.append(build_recipe(design, hosts))
+        recipes.append(
+            replace(build_recipe(design, hosts), strategy=strategy_id(design, group, hosts))
+        )
     recipes.sort(key=lambda r: r.id)
     finished = out.exhausted
     n = len(recipes)
-    if not rules and task.parts_mode == "automatic":
-        exact: int | None = count_without_rules(design)
+    unrestricted = not rules and task.parts_mode == "automatic"
+    exact: int | None = count_without_rules(design) if unrestricted else (n if finished else None)
+    if unrestricted:
+        strategies: int | None = count_strategies(design, group)
+    elif not finished:
+        strategies = None
+    elif distinct:
+        strategies = n
     else:
-        exact = n if finished else None
-    truncated = not finished
+        strategies = len({strategy_id(design, kept, dict(r.hosts)) for r in recipes})
     return RecipeResult(
         "ok",
         tuple(recipes),
         exact,
         exact if exact is not None else n,
         n,
-        truncated,
+        not finished,
         out.optimal_only,
+        distinct=strategies,
+        **common,
     )
 
 

@@ -66,6 +66,11 @@ def _parser() -> _Parser:
         metavar="N",
         help="pick design N when several exist",
     )
+    r.add_argument(
+        "--distinct",
+        action="store_true",
+        help="one recipe per strategy (symmetry broken in clingo)",
+    )
     r.set_defaults(run=_cmd_recipes)
     return p
 
@@ -184,7 +189,11 @@ def _cmd_recipes(args: argparse.Namespace, progress: Progress) -> int:
         return EXIT_UNSOLVED
     limit = DEFAULT_LIMIT if args.limit is None else args.limit
     progress.say(f"{task.name}: enumerating recipes (limit {limit or 'none'})")
-    result = enumerate_recipes(task, design, args.rules, limit=limit, progress=progress.say)
+    result = enumerate_recipes(
+        task, design, args.rules, limit=limit, progress=progress.say, distinct=args.distinct
+    )
+    if result.symmetry_note:
+        progress.warn(result.symmetry_note)
     progress.say(f"{task.name}: {result.enumerated} recipes enumerated")
     if args.json:
         doc = _designs_json(task, designs, result.reason)
@@ -196,6 +205,11 @@ def _cmd_recipes(args: argparse.Namespace, progress: Progress) -> int:
                 "enumerated": result.enumerated,
                 "truncated": result.truncated,
                 "optimal_only": result.optimal_only,
+                "distinct": result.distinct,
+                "automorphisms": result.automorphisms,
+                "symmetry_used": result.symmetry_used,
+                "symmetry_note": result.symmetry_note,
+                "only_distinct": args.distinct,
                 "status": result.status,
                 "recipes": [r.to_dict() for r in result.recipes],
             }
@@ -243,10 +257,11 @@ def _print_recipes(task: Any, design: Any, result: Any) -> None:
         print(f"{task.name}: {result.reason}")
         return
     count = f"{result.count}" if result.count is not None else f"at least {result.count_at_least}"
+    strategies = f"{result.distinct}" if result.distinct is not None else "an unknown number of"
     n_conn = len(design.connections)
     print(
         f"{task.name}: 1 design ({len(design.components)} components, {len(design.brackets)} brackets, "
-        f"{n_conn} connections); {count} recipes"
+        f"{n_conn} connections, {result.automorphisms} automorphisms); {count} recipes in {strategies} strategies"
         + (" (optimal under the rules' preferences)" if result.optimal_only else "")
     )
     if result.truncated:
@@ -257,7 +272,9 @@ def _print_recipes(task: Any, design: Any, result: Any) -> None:
         elems = " | ".join(
             e.body + (" + " + ", ".join(e.brackets) if e.brackets else "") for e in r.elements
         )
-        print(f"{r.id}: {len(r.elements)} elements, {len(r.assemblies)} assemblies")
+        print(
+            f"{r.id} (strategy {r.strategy}): {len(r.elements)} elements, {len(r.assemblies)} assemblies"
+        )
         print(f"  elements    {elems}")
         asm = ", ".join(f"{a.bracket}: {a.elements[0]}-{a.elements[1]}" for a in r.assemblies)
         print(f"  assemblies  {asm}")

@@ -102,3 +102,29 @@ Output (derived). *%
 Assumptions used to explain a task without recipes: bracket X must have a host,
 component I must match an allowed part, user rule K is enforced. Internal.
 Input (externals). *%
+
+% ======================================================================== distinct.lp
+
+%*! pos(I,X)
+Bracket X is position I of the recipe vector (design order).
+Input. *%
+
+%*! cidx(C,N)
+Component C has index N (design order): the values of the recipe vector.
+Input. *%
+
+%*! sym(S)
+S names a non-identity automorphism used for symmetry breaking.
+Input. *%
+
+%*! perm_b(S,I,J)
+Under automorphism S, position I of the image reads the host at position J.
+Input. *%
+
+%*! perm_c(S,C,D)
+Automorphism S maps component C to D.
+Input. *%
+
+%*! val(I,V) , img(S,I,W) , eqp(S,I)
+The recipe vector, its image under S, and "equal up to position I". Internal.
+Output (derived). *%
