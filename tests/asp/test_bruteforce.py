@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from hypothesis import given
@@ -102,4 +103,4 @@ def _check_recipe_invariants(design, recipe) -> None:
     assert inside + len(recipe.assemblies) == len(design.connections)
     for a in recipe.assemblies:
         assert a.elements[0] == hosts[a.bracket] and a.elements[0] != a.elements[1]
-    assert recipe == build_recipe(design, hosts)
+    assert replace(recipe, strategy="") == build_recipe(design, hosts)
