@@ -1,0 +1,41 @@
+"""cpsat: a generic CP-SAT scheduler of choices, intervals, resources and precedences.
+
+It knows nothing of furniture. Describe the problem with the dataclasses of
+:mod:`cpsat.model`, call :func:`solve`, check the result with :func:`validate` and
+draw it with :func:`save_gantt`. No OR-Tools object crosses this boundary.
+"""
+
+from cpsat.errors import CpsatError as CpsatError
+from cpsat.errors import ModelError as ModelError
+from cpsat.errors import ParameterError as ParameterError
+from cpsat.gantt import plot_gantt as plot_gantt
+from cpsat.gantt import save_gantt as save_gantt
+from cpsat.model import AfterOneOf as AfterOneOf
+from cpsat.model import Agent as Agent
+from cpsat.model import AgentOption as AgentOption
+from cpsat.model import Choice as Choice
+from cpsat.model import Forbidden as Forbidden
+from cpsat.model import Guard as Guard
+from cpsat.model import GuardWeights as GuardWeights
+from cpsat.model import Makespan as Makespan
+from cpsat.model import Objective as Objective
+from cpsat.model import Operation as Operation
+from cpsat.model import OrderLiteral as OrderLiteral
+from cpsat.model import Precedence as Precedence
+from cpsat.model import Resource as Resource
+from cpsat.model import SchedulingModel as SchedulingModel
+from cpsat.model import Span as Span
+from cpsat.model import SumOfEnds as SumOfEnds
+from cpsat.schedule import ObjectiveResult as ObjectiveResult
+from cpsat.schedule import Schedule as Schedule
+from cpsat.schedule import ScheduledOperation as ScheduledOperation
+from cpsat.schedule import ScheduledSpan as ScheduledSpan
+from cpsat.schedule import SolveStatus as SolveStatus
+from cpsat.solve import DEFAULT_SEED as DEFAULT_SEED
+from cpsat.solve import DEFAULT_TIME_LIMIT as DEFAULT_TIME_LIMIT
+from cpsat.solve import DEFAULT_WORKERS as DEFAULT_WORKERS
+from cpsat.solve import solve as solve
+from cpsat.time import TICKS_PER_SECOND as TICKS_PER_SECOND
+from cpsat.time import to_seconds as to_seconds
+from cpsat.time import to_ticks as to_ticks
+from cpsat.validate import validate as validate

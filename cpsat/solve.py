@@ -1,0 +1,549 @@
+"""Solve a scheduling model with CP-SAT and return a plain :class:`Schedule`.
+
+Reproducibility and the time limit
+----------------------------------
+Runs are reproducible by default. ``time_limit`` is in seconds either way. With
+``deterministic=True`` (the default) it becomes a budget of CP-SAT *deterministic
+time* (``max_deterministic_time``, a count of work rather than of seconds) of
+``DETERMINISTIC_UNITS_PER_SECOND * time_limit`` units, so where a run stops does not
+depend on the machine or its load; and ``interleave_search`` is on: CP-SAT runs its
+portfolio of strategies in fixed batches, synchronised between batches, so the result
+does not depend on thread timing either. The rate is calibrated so that, with one
+worker (the default), a run that uses its whole budget takes about ``time_limit``
+seconds on the 2-core development machine (one unit took 2.5 to 4.3 s there).
+Interleaving is worth it even on one worker: it proves ft10 optimal in about 9 s,
+which a plain single-worker search does not do in 15 s.
+
+The same model, seed and number of workers give the same schedule. With several
+workers, CP-SAT's interleaved search overruns the deterministic budget (about four
+times with two workers, eight times with four), so the run takes several times
+``time_limit``; one worker is the reproducible choice, and ``deterministic=False``
+the one for using every core within a wall-clock limit.
+
+``max_time_in_seconds`` is always set as well: as a wall-clock backstop of
+``WALL_CLOCK_FACTOR * workers * time_limit + WALL_CLOCK_SLACK`` seconds for
+deterministic runs (a run the backstop stops is not reproducible), as the limit itself
+otherwise. With ``deterministic=False`` the workers run CP-SAT's ordinary parallel
+portfolio: often faster on hard models, not repeatable.
+
+A command line's ``--time-limit SECONDS`` maps to ``time_limit=SECONDS``.
+
+Lexicographic objectives
+------------------------
+The model's objectives are minimised one after another. After each, its value is
+fixed (``objective <= value``) and the schedule found is the hint for the next. The
+budget is shared: each stage gets what the stages before it left. If the budget runs
+out, the remaining stages are reported with status ``timeout`` and the value of the
+schedule in hand.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import time
+from dataclasses import dataclass
+
+from ortools.sat.python import cp_model
+
+from cpsat.builder import Builder, Item
+from cpsat.errors import CpsatError, ParameterError
+from cpsat.model import Guard, GuardWeights, Makespan, Objective, SchedulingModel, SumOfEnds
+from cpsat.schedule import (
+    ObjectiveResult,
+    Schedule,
+    ScheduledOperation,
+    ScheduledSpan,
+    SolveStatus,
+)
+from cpsat.time import to_seconds, to_ticks
+
+_LOG = logging.getLogger(__name__)
+
+DEFAULT_TIME_LIMIT = 10.0
+"""float: Default time limit, in seconds."""
+
+DETERMINISTIC_UNITS_PER_SECOND = 0.3
+"""float: Deterministic time units per second of time limit, in deterministic runs."""
+
+DEFAULT_WORKERS = 1
+"""int: Default number of CP-SAT workers: one, sequential and reproducible."""
+
+DEFAULT_SEED = 0
+"""int: Default random seed of CP-SAT."""
+
+WALL_CLOCK_FACTOR = 5.0
+"""float: The wall-clock backstop of a deterministic run, per worker and second of limit."""
+
+WALL_CLOCK_SLACK = 1.0
+"""float: Seconds added to the wall-clock backstop, for model loading and presolve."""
+
+_BOUND_TOLERANCE = 1e-6
+"""float: Slack when rounding CP-SAT's float objective bound up to an integer."""
+
+
+def solve(
+    model: SchedulingModel,
+    *,
+    time_limit: float = DEFAULT_TIME_LIMIT,
+    workers: int = DEFAULT_WORKERS,
+    seed: int = DEFAULT_SEED,
+    deterministic: bool = True,
+    hint: Schedule | None = None,
+    explain: bool = True,
+    export: str | os.PathLike[str] | None = None,
+    log: bool = False,
+) -> Schedule:
+    """Schedule ``model``, minimising its objectives lexicographically.
+
+    Parameters
+    ----------
+    model
+        The model to schedule; it is checked first.
+    time_limit
+        Seconds for the whole solve: a deterministic budget equivalent to them when
+        ``deterministic``, wall-clock seconds otherwise (see the module documentation).
+    workers
+        CP-SAT workers (``num_workers``).
+    seed
+        CP-SAT's ``random_seed``.
+    deterministic
+        Reproducible runs (see the module documentation).
+    hint
+        A schedule of this or an earlier version of the model, used as a warm start;
+        names it has that the model lacks are ignored.
+    explain
+        When the model is infeasible, find model items that cannot hold together
+        (:attr:`Schedule.conflict`).
+    export
+        Write the CP-SAT model, with its first objective, to this path (``.pbtxt`` for
+        text), for debugging.
+    log
+        Send CP-SAT's search log to the ``cpsat.solve`` logger, at level DEBUG.
+
+    Returns
+    -------
+    Schedule
+        The result, whatever the status.
+
+    Raises
+    ------
+    ModelError
+        If the model refers to unknown names or has impossible values.
+    ParameterError
+        If ``time_limit`` is not positive, ``workers`` is below 1 or ``seed`` is
+        negative.
+
+    Examples
+    --------
+    >>> from cpsat.model import Agent, AgentOption, Operation, SchedulingModel
+    >>> model = SchedulingModel(
+    ...     agents=(Agent("ann", "human"),),
+    ...     operations=(Operation("a", "snap", (AgentOption("human", 1.5),)),
+    ...                 Operation("b", "snap", (AgentOption("human", 2.0),))),
+    ... )
+    >>> result = solve(model)
+    >>> str(result.status), result.makespan
+    ('optimal', 3.5)
+    """
+    model.check()
+    _check_parameters(time_limit, workers, seed)
+    clock = time.perf_counter()
+    budget = _Budget(time_limit, workers, deterministic)
+    builder = Builder(model)
+    if hint is not None and hint.status.has_solution:
+        _hint_schedule(builder, hint)
+    outcome = _lexicographic(builder, budget, workers, seed, log, export)
+    conflict: tuple[Item, ...] = ()
+    if outcome.status is SolveStatus.INFEASIBLE and explain:
+        conflict = _explain(model, budget, seed, log)
+    return _schedule(
+        model,
+        outcome,
+        conflict,
+        wall_time=time.perf_counter() - clock,
+        deterministic_time=budget.used_deterministic,
+        seed=seed,
+        workers=workers,
+        time_limit=time_limit,
+    )
+
+
+@dataclass(frozen=True)
+class _Outcome:
+    """What the lexicographic stages found: the status, the best solution, the bounds."""
+
+    status: SolveStatus
+    solution: _Solution | None
+    stages: tuple[ObjectiveResult, ...]
+    lower_bound: int
+
+
+def _lexicographic(
+    builder: Builder,
+    budget: _Budget,
+    workers: int,
+    seed: int,
+    log: bool,
+    export: str | os.PathLike[str] | None,
+) -> _Outcome:
+    """Minimise each objective in turn, fixing its value before the next."""
+    objectives = builder.model.objectives
+    stages: list[ObjectiveResult] = []
+    solution: _Solution | None = None
+    lower_bound = builder.static_ticks
+    for index, objective in enumerate(objectives):
+        if solution is not None and budget.exhausted:
+            stages.append(_stage(objective, SolveStatus.TIMEOUT, solution, None))
+            continue
+        expr = builder.objective(objective)
+        builder.cp.minimize(expr)
+        if index == 0 and export is not None and not builder.cp.export_to_file(os.fspath(export)):
+            raise OSError(f"cannot write the CP-SAT model to {os.fspath(export)!r}")
+        solver = _solver(budget, workers, seed, log, interleave=True)
+        status = _status(solver.solve(builder.cp))
+        budget.spend(solver)
+        bound = _bound(builder, objective, solver.best_objective_bound)
+        if isinstance(objective, Makespan) and bound is not None:
+            lower_bound = max(lower_bound, bound)
+        if solution is None and not status.has_solution:
+            # The first stage decides whether there is a schedule at all.
+            stages.append(_stage(objective, status, None, bound))
+            stages += [_stage(o, status, None, None) for o in objectives[1:]]
+            return _Outcome(status, None, tuple(stages), lower_bound)
+        if status is SolveStatus.INFEASIBLE:
+            raise CpsatError(f"objective {objective.name!r}: the schedule in hand was lost")
+        if status.has_solution:
+            solution = _Solution.read(builder, solver)
+            value = solution.objective(objective)
+            grains = value if isinstance(objective, GuardWeights) else value // builder.grain
+            builder.cp.add(expr <= grains)
+            builder.cp.clear_hints()
+            for var, hinted in zip(builder.variables, solution.values, strict=True):
+                builder.cp.add_hint(var, hinted)
+            stages.append(_stage(objective, status, solution, bound))
+        else:
+            stages.append(_stage(objective, SolveStatus.TIMEOUT, solution, None))
+    optimal = all(stage.status is SolveStatus.OPTIMAL for stage in stages)
+    status = SolveStatus.OPTIMAL if optimal else SolveStatus.FEASIBLE
+    return _Outcome(status, solution, tuple(stages), lower_bound)
+
+
+def _check_parameters(time_limit: float, workers: int, seed: int) -> None:
+    """Reject solve parameters that CP-SAT would misread."""
+    if not isinstance(time_limit, int | float) or not math.isfinite(time_limit) or time_limit <= 0:
+        raise ParameterError(f"time_limit must be a positive number of seconds, not {time_limit!r}")
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ParameterError(f"workers must be an integer >= 1, not {workers!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**31:
+        raise ParameterError(f"seed must be an integer in [0, 2**31), not {seed!r}")
+
+
+def _bound(builder: Builder, objective: Objective, bound: float) -> int | None:
+    """CP-SAT's bound on an objective in ticks (weights stay as they are); None if none.
+
+    The objective is an integer, so its float bound is rounded up, past float noise.
+    """
+    if not math.isfinite(bound):
+        return None
+    grains = math.ceil(bound - _BOUND_TOLERANCE)
+    return grains if isinstance(objective, GuardWeights) else grains * builder.grain
+
+
+class _Budget:
+    """The time left for the stages of one solve, deterministic and wall-clock."""
+
+    def __init__(self, time_limit: float, workers: int, deterministic: bool) -> None:
+        self.deterministic = deterministic
+        self.limit = DETERMINISTIC_UNITS_PER_SECOND * time_limit
+        self.wall_limit = time_limit
+        if deterministic:
+            self.wall_limit = WALL_CLOCK_FACTOR * workers * time_limit + WALL_CLOCK_SLACK
+        self.used_deterministic = 0.0
+        self.used_wall = 0.0
+
+    def spend(self, solver: cp_model.CpSolver) -> None:
+        """Account for one finished CP-SAT run."""
+        self.used_deterministic += solver.deterministic_time
+        self.used_wall += solver.wall_time
+
+    @property
+    def wall_left(self) -> float:
+        """Wall-clock seconds left."""
+        return self.wall_limit - self.used_wall
+
+    @property
+    def deterministic_left(self) -> float:
+        """Deterministic time units left of the budget."""
+        return self.limit - self.used_deterministic
+
+    @property
+    def exhausted(self) -> bool:
+        """Whether no time is left for another run."""
+        left = self.deterministic_left if self.deterministic else self.wall_left
+        return left <= 0 or self.wall_left <= 0
+
+
+def _solver(
+    budget: _Budget, workers: int, seed: int, log: bool, *, interleave: bool
+) -> cp_model.CpSolver:
+    """A CP-SAT solver with the time limit, the workers and the seed always set.
+
+    ``interleave`` asks for the deterministic portfolio when runs are deterministic.
+    """
+    solver = cp_model.CpSolver()
+    params = solver.parameters
+    params.max_time_in_seconds = max(budget.wall_left, 0.0)
+    params.num_workers = workers
+    params.random_seed = seed
+    if budget.deterministic:
+        params.max_deterministic_time = max(budget.deterministic_left, 0.0)
+        params.interleave_search = interleave
+    if log:
+        # Library code never prints: CP-SAT's log goes to this module's logger.
+        params.log_search_progress = True
+        params.log_to_stdout = False
+        solver.log_callback = _LOG.debug
+    return solver
+
+
+def _status(status: cp_model.CpSolverStatus) -> SolveStatus:
+    """Translate CP-SAT's status (the only place that does)."""
+    if status == cp_model.OPTIMAL:
+        return SolveStatus.OPTIMAL
+    if status == cp_model.FEASIBLE:
+        return SolveStatus.FEASIBLE
+    if status == cp_model.INFEASIBLE:
+        return SolveStatus.INFEASIBLE
+    if status == cp_model.UNKNOWN:
+        return SolveStatus.TIMEOUT
+    # MODEL_INVALID: the builder wrote something CP-SAT rejects, a bug of this package.
+    raise CpsatError(f"CP-SAT rejected the model it was given (status {status})")
+
+
+@dataclass(frozen=True)
+class _OpValue:
+    """A present operation in a solution, in ticks."""
+
+    id: str
+    option: int
+    agents: tuple[str, ...]
+    start: int
+    end: int
+
+
+@dataclass(frozen=True)
+class _Solution:
+    """The values of one CP-SAT solution, read out of the solver into plain data."""
+
+    choices: tuple[tuple[str, str], ...]
+    orders: tuple[tuple[str, bool], ...]
+    ops: tuple[_OpValue, ...]
+    spans: tuple[tuple[str, str, int, int], ...]
+    values: tuple[int, ...]
+
+    @classmethod
+    def read(cls, builder: Builder, solver: cp_model.CpSolver) -> _Solution:
+        """Read the solution that ``solver`` holds for ``builder``'s model, in ticks."""
+        grain = builder.grain
+        choices = tuple(
+            (choice.name, option)
+            for choice in builder.model.choices
+            for option in choice.options
+            if solver.boolean_value(builder.picks[choice.name, option])
+        )
+        orders = tuple(
+            (name, bool(solver.boolean_value(var))) for name, var in builder.orders.items()
+        )
+        ops = []
+        for op_id, op in builder.ops.items():
+            for alt in op.alts:
+                if solver.boolean_value(alt.present):
+                    start = solver.value(op.start) * grain
+                    end = start + alt.length * grain
+                    ops.append(_OpValue(op_id, alt.option, alt.agents, start, end))
+        spans = []
+        for span_id, span in builder.spans.items():
+            for resource, on in span.on.items():
+                if solver.boolean_value(on):
+                    start, end = solver.value(span.start), solver.value(span.end)
+                    spans.append((span_id, resource, start * grain, end * grain))
+        values = tuple(solver.value(var) for var in builder.variables)
+        return cls(choices, orders, tuple(ops), tuple(spans), values)
+
+    def holds(self, guard: Guard) -> bool:
+        """Whether ``guard`` holds in this solution."""
+        if guard.option is None:
+            value = dict(self.orders)[guard.name]
+        else:
+            value = dict(self.choices)[guard.name] == guard.option
+        return value != guard.negated
+
+    @property
+    def makespan(self) -> int:
+        """The latest end, in ticks (0 with no operation)."""
+        return max((op.end for op in self.ops), default=0)
+
+    def objective(self, objective: Objective) -> int:
+        """The value of ``objective`` for this solution, in ticks or weight units."""
+        if isinstance(objective, Makespan):
+            return self.makespan
+        if isinstance(objective, SumOfEnds):
+            wanted = set(objective.ops)
+            return sum(op.end for op in self.ops if not wanted or op.id in wanted)
+        if isinstance(objective, GuardWeights):
+            return sum(weight for guard, weight in objective.terms if self.holds(guard))
+        raise TypeError(f"not an objective: {objective!r}")
+
+
+def _in_seconds(objective: Objective, value: float) -> float:
+    """An objective value or bound in the unit reported: seconds, or weight units."""
+    return float(value) if isinstance(objective, GuardWeights) else to_seconds(value)
+
+
+def _stage(
+    objective: Objective,
+    status: SolveStatus,
+    solution: _Solution | None,
+    bound: float | None,
+) -> ObjectiveResult:
+    """The result of one lexicographic stage (no value without a solution)."""
+    value = None if solution is None else _in_seconds(objective, solution.objective(objective))
+    proven = None if bound is None else _in_seconds(objective, bound)
+    return ObjectiveResult(objective.name, status, value, proven)
+
+
+def _hint_schedule(builder: Builder, hint: Schedule) -> None:
+    """Hint the choices, agents and start times of an earlier schedule.
+
+    An operation done one way only uses its presence literal for that way, so hints
+    are gathered per variable first: CP-SAT rejects a variable hinted twice.
+    """
+    hints: dict[int, tuple[cp_model.IntVar, int]] = {}
+
+    def put(var: cp_model.IntVar, value: int) -> None:
+        hints.setdefault(var.index, (var, value))
+
+    chosen = dict(hint.choices)
+    for (choice, option), var in builder.picks.items():
+        if choice in chosen:
+            put(var, int(chosen[choice] == option))
+    scheduled = {op.id: op for op in hint.operations}
+    for op_id, op in builder.ops.items():
+        done = scheduled.get(op_id)
+        put(op.present, int(done is not None))
+        for alt in op.alts:
+            taken = done is not None and (done.option, done.agents) == (alt.option, alt.agents)
+            put(alt.present, int(taken))
+        if done is not None:
+            put(op.start, min(to_ticks(done.start) // builder.grain, builder.horizon))
+    for var, value in hints.values():
+        builder.cp.add_hint(var, value)
+
+
+def _explain(model: SchedulingModel, budget: _Budget, seed: int, log: bool) -> tuple[Item, ...]:
+    """Model items that cannot all hold: an assumption core, shrunk while time allows.
+
+    Every relaxable item gets an enforcement literal, assumed true. CP-SAT returns a
+    sufficient set of them for infeasibility; each item of that set is then dropped in
+    turn, and stays dropped when the rest is still infeasible. Assumptions need a
+    single worker.
+    """
+    builder = Builder(model, explain=True)
+    items = {var.index: (position, item) for position, (var, item) in enumerate(builder.enforcers)}
+    core = [var.index for var, _ in builder.enforcers]
+
+    def infeasible(indices: list[int]) -> list[int] | None:
+        """The sufficient subset of ``indices`` if they are infeasible together."""
+        builder.cp.clear_assumptions()
+        builder.cp.add_assumptions([builder.cp.get_bool_var_from_proto_index(i) for i in indices])
+        # Interleaved search ignores assumptions (google/or-tools#4875); one plain
+        # worker is sequential, hence deterministic, and honours them.
+        solver = _solver(budget, 1, seed, log, interleave=False)
+        status = solver.solve(builder.cp)
+        budget.spend(solver)
+        if status != cp_model.INFEASIBLE:
+            return None
+        return sorted(solver.sufficient_assumptions_for_infeasibility())
+
+    if budget.exhausted:
+        return ()
+    found = infeasible(core)
+    if found is None:
+        return ()
+    core = found
+    for index in list(core):
+        if budget.exhausted:
+            break
+        if index not in core:
+            continue
+        smaller = infeasible([i for i in core if i != index])
+        if smaller is not None:
+            core = smaller
+    return tuple(item for _, item in sorted(items[i] for i in core))
+
+
+def _schedule(
+    model: SchedulingModel,
+    outcome: _Outcome,
+    conflict: tuple[Item, ...],
+    *,
+    wall_time: float,
+    deterministic_time: float,
+    seed: int,
+    workers: int,
+    time_limit: float,
+) -> Schedule:
+    """Assemble the plain schedule, in seconds."""
+    solution = outcome.solution
+    bound_ticks = outcome.lower_bound
+    lower_bound = to_seconds(bound_ticks)
+    if solution is None:
+        makespan = gap = None
+        operations: tuple[ScheduledOperation, ...] = ()
+        spans: tuple[ScheduledSpan, ...] = ()
+        choices: tuple[tuple[str, str], ...] = ()
+        orders: tuple[tuple[str, bool], ...] = ()
+    else:
+        ticks = solution.makespan
+        makespan = to_seconds(ticks)
+        gap = (ticks - bound_ticks) / ticks if ticks > 0 else 0.0
+        by_id = {op.id: op for op in model.operations}
+        operations = tuple(
+            ScheduledOperation(
+                op.id,
+                by_id[op.id].kind,
+                op.agents,
+                to_seconds(op.start),
+                to_seconds(op.end),
+                op.option,
+                by_id[op.id].label,
+            )
+            for op in sorted(solution.ops, key=lambda o: (o.start, o.end, o.id))
+        )
+        spans = tuple(
+            ScheduledSpan(span_id, resource, to_seconds(start), to_seconds(end))
+            for span_id, resource, start, end in sorted(
+                solution.spans, key=lambda s: (s[2], s[3], s[0])
+            )
+        )
+        choices, orders = solution.choices, solution.orders
+    return Schedule(
+        status=outcome.status,
+        makespan=makespan,
+        lower_bound=lower_bound,
+        gap=gap,
+        wall_time=wall_time,
+        deterministic_time=deterministic_time,
+        agents=model.agents,
+        choices=choices,
+        orders=orders,
+        operations=operations,
+        spans=spans,
+        objectives=outcome.stages,
+        conflict=conflict,
+        seed=seed,
+        workers=workers,
+        time_limit=float(time_limit),
+    )

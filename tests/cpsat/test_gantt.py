@@ -1,0 +1,87 @@
+"""Gantt charts: PNG and SVG files, a lane per agent, idle time shown, reproducible."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from cpsat import (
+    Agent,
+    AgentOption,
+    Operation,
+    Precedence,
+    Resource,
+    Schedule,
+    SchedulingModel,
+    Span,
+    plot_gantt,
+    save_gantt,
+    solve,
+)
+
+MODEL = SchedulingModel(
+    agents=(Agent("ann", "human"), Agent("ur5", "robot"), Agent("bob", "human")),
+    operations=(
+        Operation("t", "transfer", (AgentOption("robot", 2),), label="bring panel"),
+        Operation("s", "snap", (AgentOption("ann", 3),), label="snap bracket"),
+        Operation("h", "hold", (AgentOption(("robot", "ann"), 1.5),), label="hold"),
+    ),
+    precedences=(Precedence("t", "s"), Precedence("s", "h")),
+    resources=(Resource("spot"),),
+    spans=(Span("at spot", ("t",), ("h",), ("spot",)),),
+)
+
+
+@pytest.fixture(scope="module")
+def schedule() -> Schedule:
+    return solve(MODEL)
+
+
+def test_png_and_svg_are_written(schedule: Schedule, tmp_path: Path) -> None:
+    written = save_gantt(schedule, tmp_path / "plan.png")
+    assert written == (tmp_path / "plan.png", tmp_path / "plan.svg")
+    assert written[0].read_bytes().startswith(b"\x89PNG")
+    assert b"<svg" in written[1].read_bytes()
+
+
+def test_lanes_are_the_agents_in_model_order_then_resources(schedule: Schedule) -> None:
+    (axes,) = plot_gantt(schedule).axes
+    lanes = [t.get_text().split("\n")[0] for t in axes.get_yticklabels()]
+    assert lanes == ["ann (human)", "ur5 (robot)", "bob (human)", "resource spot"]
+
+
+def test_idle_time_is_written_on_each_lane(schedule: Schedule) -> None:
+    (axes,) = plot_gantt(schedule).axes
+    idle = [t.get_text().split("\n")[1] for t in axes.get_yticklabels()[:3]]
+    # 6.5 s in all: ann works 3 + 1.5, the robot 2 + 1.5, bob nothing.
+    assert idle == ["idle 2.00 s", "idle 3.00 s", "idle 6.50 s"]
+
+
+def test_operations_are_labelled_and_joint_ones_drawn_in_both_lanes(schedule: Schedule) -> None:
+    (axes,) = plot_gantt(schedule).axes
+    texts = [t.get_text() for t in axes.texts]
+    assert texts.count("hold") == 2
+    assert {"bring panel", "snap bracket", "at spot"} <= set(texts)
+    legend = [t.get_text() for t in axes.get_legend().get_texts()]
+    assert legend == ["hold", "snap", "transfer", "idle", "joint"]
+
+
+def test_the_time_axis_is_in_seconds(schedule: Schedule) -> None:
+    (axes,) = plot_gantt(schedule).axes
+    assert axes.get_xlabel() == "time [s]"
+    assert axes.get_xlim()[1] >= schedule.makespan
+
+
+def test_the_same_chart_twice_gives_the_same_svg(schedule: Schedule, tmp_path: Path) -> None:
+    first = save_gantt(schedule, tmp_path / "a", formats=("svg",))[0].read_bytes()
+    second = save_gantt(schedule, tmp_path / "b", formats=("svg",))[0].read_bytes()
+    assert first == second
+
+
+def test_a_schedule_without_solution_cannot_be_drawn() -> None:
+    cycle = SchedulingModel(
+        MODEL.agents, MODEL.operations, precedences=(Precedence("t", "s"), Precedence("s", "t"))
+    )
+    with pytest.raises(ValueError, match="infeasible"):
+        plot_gantt(solve(cycle))
