@@ -260,7 +260,7 @@ def _design_from_model(
             ),
             1,
         ):
-            bname = f"{b.name}{k}"
+            bname = f"{b.name}_{k}" if b.name[-1].isdigit() else f"{b.name}{k}"
             brackets.append((bname, b.name))
             for inst, ap in members:
                 connections.append(Connection(bname, slot_of[(inst, ap)], inst, ap))
@@ -314,6 +314,22 @@ def derive_designs(
         bucket.append((d, g))
         reps.append(d)
     reps.sort(key=_canonical_text)
+    # An assembled object is one piece: designs whose brackets leave it in several are dropped.
+    whole = [d for d in reps if nx.is_connected(d.graph())]
+    if not whole:
+        g = reps[0].graph()
+        parts = sorted(
+            sorted(n for kind, n in comp if kind == "c") for comp in nx.connected_components(g)
+        )
+        words = "; ".join(", ".join(p) for p in parts)
+        return DesignResult(
+            "none",
+            (),
+            out.exhausted,
+            len(out.models),
+            f"no design: the brackets join the components into {len(parts)} separate pieces ({words})",
+        )
+    reps = whole
     complete = out.exhausted
     status = "unique" if len(reps) == 1 and complete else "ambiguous"
     reason = ""

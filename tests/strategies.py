@@ -13,6 +13,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 
+from hypothesis import assume
 from hypothesis import strategies as st
 
 BRACKET_TYPES: dict[str, dict[str, tuple[str, int]]] = {
@@ -52,7 +53,10 @@ def designs(draw: st.DrawFn, max_brackets: int = 5) -> GeneratedDesign:
                     for c, s in components
                     if s == shape and c not in in_bracket and used[c] < MAX_POINTS
                 ]
-                reuse = draw(st.booleans()) if options else False
+                # The first slot of every later bracket reuses a component, so that
+                # the design stays connected.
+                must = bool(brackets) and not held
+                reuse = bool(options) and (must or draw(st.booleans()))
                 if reuse:
                     comp = draw(st.sampled_from(options))
                 else:
@@ -64,7 +68,22 @@ def designs(draw: st.DrawFn, max_brackets: int = 5) -> GeneratedDesign:
                 in_bracket.add(comp)
                 held.append((slot, comp, ap))
         brackets.append((btype, tuple(held)))
-    return GeneratedDesign(tuple(components), tuple(brackets))
+    design = GeneratedDesign(tuple(components), tuple(brackets))
+    assume(_connected(design))
+    return design
+
+
+def _connected(design: GeneratedDesign) -> bool:
+    seen = {design.components[0][0]}
+    changed = True
+    while changed:
+        changed = False
+        for _t, held in design.brackets:
+            names = {c for _s, c, _a in held}
+            if names & seen and not names <= seen:
+                seen |= names
+                changed = True
+    return len(seen) == len(design.components)
 
 
 def task_document(design: GeneratedDesign, layout: bool = True) -> dict:

@@ -127,6 +127,8 @@ def _brute_force_classes(task) -> int | None:
                 conns += [Connection(bname, slot, inst, ap) for inst, ap, slot in members]
         d = Design(tuple((n, k, c) for n, k, c in instances), tuple(brackets), tuple(conns))
         g = d.graph()
+        if not nx.is_connected(g):
+            continue
         same = lambda a, b: a.get("label") == b.get("label")  # noqa: E731
         if not any(nx.is_isomorphic(g, h, node_match=same, edge_match=same) for h in reps):
             reps.append(g)

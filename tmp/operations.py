@@ -1,0 +1,780 @@
+"""The operations model: a recipe's candidate operations, guarded by choices.
+
+This turns the physical model of DESIGN.md into a generic :class:`cpsat.SchedulingModel`
+that the scheduler takes without knowing furniture, plus :class:`OpInfo` records that
+keep each operation's furniture meaning (element, bracket, assembly, location) for
+graphs and reports. ``docs/operations.md`` states the model and its assumptions.
+
+Choices (CP-SAT decides them):
+
+- ``anchor``: the element built in place in the object area; nothing moves it;
+- ``spot:E``: where element E is built: a build spot, ``object`` (exactly when E is the
+  anchor) or ``direct`` (an element hosting no bracket goes straight from storage: its
+  transfer is its move, counted once);
+- order literals ``P<move:E``: neighbour placement P ends before E's move starts; the
+  mating and holding rules are stated over them.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections import defaultdict
+from dataclasses import dataclass
+
+from asp.design import Design
+from asp.geometry import object_direction
+from asp.recipes import Recipe
+from asp.task import OperationTemplate, Task, Vec3
+from cpsat import (
+    AfterOneOf,
+    Agent,
+    AgentOption,
+    Choice,
+    Forbidden,
+    Guard,
+    Operation,
+    OrderLiteral,
+    Precedence,
+    Resource,
+    SchedulingModel,
+    Span,
+)
+from tmp.errors import TmpError
+from tmp.scene import Scene
+
+MATING_TOLERANCE_DEG = 15.0
+"""float: Two insertion directions closer than this can be mated by one straight move."""
+
+
+class OperationsError(TmpError):
+    """The operations model cannot be built: an operation has no template or agent."""
+
+
+@dataclass(frozen=True)
+class OpInfo:
+    """What one candidate operation means in the assembly."""
+
+    id: str
+    kind: str  # transfer, move, hold, snap, position_screw, fasten_screw
+    subtask: str  # "build:E" or "assembly:A"
+    element: str  # the element built, moved, or (for assemblies) the host's element
+    where: str  # build_spot, object
+    spot: str | None = None  # the build spot, for operations at one
+    bracket: str | None = None
+    assembly: str | None = None
+    component: str | None = None  # the body transferred
+    screw: str | None = None
+    label: str = ""
+
+
+@dataclass(frozen=True)
+class MatingRule:
+    """An order that would need an impossible move, forbidden with its reason."""
+
+    element: str
+    neighbours: tuple[str, ...]
+    reason: str
+
+
+@dataclass(frozen=True)
+class AssemblyInfo:
+    """One assembly of the recipe: its id, the two elements, the insertion direction."""
+
+    id: str
+    bracket: str
+    slot: str
+    host: str | None  # None when the host is a choice
+    other: str
+    attach_point: str
+    direction: Vec3 | None  # the other's insertion direction in the object frame
+
+
+@dataclass(frozen=True)
+class OperationsModel:
+    """A recipe's candidate operations as a scheduling model, with their meaning."""
+
+    task: str
+    recipe: Recipe | None  # None when the hosts are choices of the model
+    model: SchedulingModel
+    info: tuple[OpInfo, ...]
+    assemblies: tuple[AssemblyInfo, ...]
+    mating: tuple[MatingRule, ...]
+    neighbours: tuple[tuple[str, tuple[str, ...]], ...]  # possible neighbours
+    candidates: tuple[tuple[str, tuple[str, ...]], ...] = ()  # bracket -> its possible hosts
+
+    def op(self, op_id: str) -> OpInfo:
+        """The meaning of one operation."""
+        return next(i for i in self.info if i.id == op_id)
+
+
+def template_for(
+    task: Task,
+    kind: str,
+    where: str,
+    bracket: str | None = None,
+    slot: str | None = None,
+    component: str | None = None,
+) -> OperationTemplate:
+    """The most specific template matching an operation (later wins among equals)."""
+    best: OperationTemplate | None = None
+    for t in task.operations:
+        if t.kind != kind or t.where not in ("any", where):
+            continue
+        if t.bracket is not None and t.bracket != bracket:
+            continue
+        if t.slot is not None and t.slot != slot:
+            continue
+        if t.component is not None and t.component != component:
+            continue
+        if best is None or t.specificity() >= best.specificity():
+            best = t
+    if best is None:
+        what = " ".join(x for x in (bracket, slot, component) if x)
+        raise OperationsError(
+            f"{task.path}: operations: no template for {kind} of {what or 'anything'} at {where}"
+        )
+    return best
+
+
+def _options(t: OperationTemplate, scene: Scene) -> tuple[AgentOption, ...]:
+    names = {a.name for a in scene.agents} | {a.kind for a in scene.agents}
+    usable = [(a, s) for a, s in t.agents if a in names]
+    if t.joint:
+        if len(usable) < len(t.agents):
+            missing = ", ".join(a for a, _ in t.agents if a not in names)
+            raise OperationsError(f"the scene has no agent for the joint {t.kind} ({missing})")
+        return (AgentOption(tuple(a for a, _ in usable), max(s for _, s in usable)),)
+    if not usable:
+        raise OperationsError(
+            f"the scene has none of the agents that can do {t.kind}: {', '.join(a for a, _ in t.agents)}"
+        )
+    return tuple(AgentOption((a,), s) for a, s in usable)
+
+
+def _angle(a: Vec3, b: Vec3) -> float:
+    dot = sum(x * y for x, y in zip(a, b, strict=True))
+    na = math.sqrt(sum(x * x for x in a))
+    nb = math.sqrt(sum(x * x for x in b))
+    return math.degrees(math.acos(max(-1.0, min(1.0, dot / (na * nb)))))
+
+
+def _fmt(v: Vec3) -> str:
+    return "(" + ", ".join(f"{x:+.2f}" for x in v) + ")"
+
+
+def assembly_id(bracket: str, component: str, attach_point: str) -> str:
+    """The id of the assembly made at a connection: ``T1:D_1.top``."""
+    return f"{bracket}:{component}.{attach_point}"
+
+
+def build_operations(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipe: Recipe | None = None,
+    candidates: dict[str, tuple[str, ...]] | None = None,
+    anchors: tuple[str, ...] | None = None,
+) -> OperationsModel:
+    """The candidate operations in one scene, for one recipe or a choice of recipes.
+
+    With ``recipe``, every bracket has its host. Otherwise ``candidates`` maps each
+    bracket to the components that may host it (by default every component it joins)
+    and the host is a choice ``host:X`` inside the model, every operation guarded by
+    the hosts it depends on. ``anchors`` restricts the anchor choice.
+
+    Raises
+    ------
+    OperationsError
+        When an operation has no template or the scene lacks the agents it needs.
+    """
+    if recipe is not None:
+        cand = {b: (h,) for b, h in recipe.hosts}
+    else:
+        joined = {
+            b: tuple(sorted({c.component for c in design.joined(b)})) for b, _t in design.brackets
+        }
+        cand = {
+            b: tuple(candidates[b]) if candidates and b in candidates else joined[b] for b in joined
+        }
+    spots = [s.name for s in scene.build_spots]
+    elements = [n for n, _k, _c in design.components]
+    kind_of = {n: k for n, k, _c in design.components}
+    placements = {p.name: p for p in task.layout} if task.layout is not None else {}
+    config_of = {n: c for n, _k, c in design.components}
+    configs = {c.name: c for c in task.configurations}
+    conn_slot = {(c.bracket, c.component): (c.slot, c.attach_point) for c in design.connections}
+    may_host = {e: [b for b, _t in design.brackets if e in cand[b]] for e in elements}
+
+    ops: list[Operation] = []
+    info: list[OpInfo] = []
+    prec: list[Precedence] = []
+    after: list[AfterOneOf] = []
+    choices: list[Choice] = []
+    forbidden: list[Forbidden] = []
+    spans: list[Span] = []
+    orders: dict[str, OrderLiteral] = {}
+
+    def add(op: Operation, meaning: OpInfo) -> str:
+        ops.append(op)
+        info.append(meaning)
+        return op.id
+
+    def durations(kind: str, where: str, **filters: str | None) -> tuple[AgentOption, ...]:
+        return _options(template_for(task, kind, where, **filters), scene)
+
+    def hosting(x: str, h: str) -> tuple[Guard, ...]:
+        """The guard "H hosts X": nothing when the host is fixed."""
+        return (Guard.pick(f"host:{x}", h),) if len(cand[x]) > 1 else ()
+
+    for x in sorted(cand):
+        if len(cand[x]) > 1:
+            choices.append(Choice(f"host:{x}", cand[x]))
+    anchor_options = tuple(anchors) if anchors is not None else tuple(elements)
+    choices.append(Choice("anchor", anchor_options))
+
+    # ------------------------------------------------------------- build sub-tasks
+    # An element is built at a build spot (the span below picks which) or, as the
+    # anchor, in the object. While one element holds a spot nothing else is built
+    # there, so the zone of "the spot where E is built" is E's own zone build:E.
+    placed: dict[str, list[str]] = defaultdict(list)  # element -> ops that put it in place
+    bracket_snaps: dict[str, list[str]] = defaultdict(list)  # bracket -> its snaps on a host
+    build_zones: list[str] = []
+    for e in elements:
+        kind = kind_of[e]
+        is_anchor = Guard.pick("anchor", e)
+        variants: list[tuple[str, tuple[Guard, ...]]] = [
+            ("spot", (~is_anchor,) if e in anchor_options else ())
+        ]
+        if e in anchor_options:
+            variants.append(("object", (is_anchor,)))
+        forced = any(len(cand[x]) == 1 for x in may_host[e])
+        if not forced:
+            # An element that may host nothing may go straight from storage: that
+            # transfer is its move, counted once.
+            choices.append(Choice(f"route:{e}", ("spot", "direct")))
+            variants[0] = ("spot", (*variants[0][1], Guard.pick(f"route:{e}", "spot")))
+            for x in may_host[e]:
+                forbidden.append(
+                    Forbidden(
+                        (Guard.pick(f"route:{e}", "direct"), *hosting(x, e)),
+                        f"{e} hosts {x}, so it is built at a spot",
+                    )
+                )
+        ends: list[str] = []
+        for loc, g in variants:
+            where = "object" if loc == "object" else "build_spot"
+            zone = "object" if loc == "object" else f"build:{e}"
+            if zone != "object":
+                build_zones.append(zone)
+            body = add(
+                Operation(
+                    f"transfer:{e}@{loc}",
+                    "transfer",
+                    durations("transfer", where, component=kind),
+                    ("storage", zone),
+                    g,
+                    f"transfer {e}",
+                ),
+                OpInfo(
+                    f"transfer:{e}@{loc}",
+                    "transfer",
+                    f"build:{e}",
+                    e,
+                    where,
+                    component=e,
+                    label=f"transfer {e}",
+                ),
+            )
+            if loc == "object":
+                placed[e].append(body)
+            starts = [body]
+            ends.append(body)
+            for x in may_host[e]:
+                btype = design.type_of(x)
+                slot, _ap = conn_slot[(x, e)]
+                gx = (*g, *hosting(x, e))
+                at = f"{e}/{loc}"
+                tx = add(
+                    Operation(
+                        f"transfer:{x}@{at}",
+                        "transfer",
+                        durations("transfer", where, bracket=btype, slot=slot),
+                        ("storage", zone),
+                        gx,
+                        f"transfer {x}",
+                    ),
+                    OpInfo(
+                        f"transfer:{x}@{at}",
+                        "transfer",
+                        f"build:{e}",
+                        e,
+                        where,
+                        bracket=x,
+                        label=f"transfer {x}",
+                    ),
+                )
+                starts.append(tx)
+                snap = add(
+                    Operation(
+                        f"snap:{x}@{at}",
+                        "snap",
+                        durations("snap", where, bracket=btype, slot=slot, component=kind),
+                        (zone,),
+                        gx,
+                        f"snap {x}",
+                    ),
+                    OpInfo(
+                        f"snap:{x}@{at}",
+                        "snap",
+                        f"build:{e}",
+                        e,
+                        where,
+                        bracket=x,
+                        label=f"snap {x} on {e}",
+                    ),
+                )
+                bracket_snaps[x].append(snap)
+                prec += [
+                    Precedence(body, snap, reason=f"{e} is there before {x} is snapped on"),
+                    Precedence(tx, snap),
+                ]
+                ends.append(snap)
+                for k, screw in enumerate(_screws(task, btype, slot), 1):
+                    pos = add(
+                        Operation(
+                            f"position:{x}:{k}@{at}",
+                            "position_screw",
+                            durations(
+                                "position_screw", where, bracket=btype, slot=slot, component=kind
+                            ),
+                            (zone,),
+                            gx,
+                            f"position {screw}",
+                        ),
+                        OpInfo(
+                            f"position:{x}:{k}@{at}",
+                            "position_screw",
+                            f"build:{e}",
+                            e,
+                            where,
+                            bracket=x,
+                            screw=screw,
+                            label=f"position {screw} in {x}",
+                        ),
+                    )
+                    fas = add(
+                        Operation(
+                            f"fasten:{x}:{k}@{at}",
+                            "fasten_screw",
+                            durations(
+                                "fasten_screw", where, bracket=btype, slot=slot, component=kind
+                            ),
+                            (zone,),
+                            gx,
+                            f"fasten {screw}",
+                        ),
+                        OpInfo(
+                            f"fasten:{x}:{k}@{at}",
+                            "fasten_screw",
+                            f"build:{e}",
+                            e,
+                            where,
+                            bracket=x,
+                            screw=screw,
+                            label=f"fasten {screw} in {x}",
+                        ),
+                    )
+                    prec += [Precedence(snap, pos), Precedence(pos, fas)]
+                    if k > 1:  # the screws of one connection are interchangeable: in order
+                        prec += [
+                            Precedence(f"position:{x}:{k - 1}@{at}", pos),
+                            Precedence(f"fasten:{x}:{k - 1}@{at}", fas),
+                        ]
+                    ends.append(fas)
+            if loc == "spot" and spots:
+                spans.append(
+                    Span(
+                        f"spot:{e}",
+                        tuple(starts),
+                        (f"move:{e}",),
+                        tuple(spots),
+                        g,
+                        f"a build spot holds {e} from its first transfer until it moves",
+                    )
+                )
+        mg = (~is_anchor,) if e in anchor_options else ()
+        move = add(
+            Operation(
+                f"move:{e}",
+                "move",
+                durations("move", "object", component=kind),
+                ("object",),
+                mg,
+                f"move {e}",
+            ),
+            OpInfo(
+                f"move:{e}", "move", f"build:{e}", e, "object", label=f"move {e} into the object"
+            ),
+        )
+        placed[e].append(move)
+        prec += [Precedence(b, move, reason=f"{e} is built before it moves") for b in ends]
+        if not scene.fixtures_hold:
+            add(
+                Operation(
+                    f"hold:{e}",
+                    "hold",
+                    durations("hold", "object", component=kind),
+                    ("object",),
+                    mg,
+                    f"hold {e}",
+                ),
+                OpInfo(
+                    f"hold:{e}",
+                    "hold",
+                    f"build:{e}",
+                    e,
+                    "object",
+                    label=f"robot holds {e} while it is fixed",
+                ),
+            )
+            prec.append(
+                Precedence(move, f"hold:{e}", reason=f"the robot holds {e} after moving it")
+            )
+
+    def literal(p: str, e: str) -> Guard:
+        name = f"{p}<move:{e}"
+        if name not in orders:
+            orders[name] = OrderLiteral(name, p, f"move:{e}")
+        return Guard.order(name)
+
+    # ---------------------------------------------------------- assembly sub-tasks
+    # A connection of bracket X to component C is an assembly unless C hosts X.
+    asm_infos: list[AssemblyInfo] = []
+    requirements: dict[str, list[tuple[Vec3, str, tuple[Guard, ...], str]]] = defaultdict(list)
+    for conn in design.connections:
+        x, c = conn.bracket, conn.component
+        others = [h for h in cand[x] if h != c]
+        if not others:
+            continue
+        aid = assembly_id(x, c, conn.attach_point)
+        direction = None
+        if c in placements:
+            spec = next(
+                s for s in configs[config_of[c]].attach if s.attach_point == conn.attach_point
+            )
+            direction = object_direction(placements[c], spec.insertion)
+        fixed_host = others[0] if len(cand[x]) == 1 else None
+        asm_infos.append(
+            AssemblyInfo(aid, x, conn.slot, fixed_host, c, conn.attach_point, direction)
+        )
+        btype = design.type_of(x)
+        kind = kind_of[c]
+        ga = (~Guard.pick(f"host:{x}", c),) if c in cand[x] and len(cand[x]) > 1 else ()
+        snap = add(
+            Operation(
+                f"snap:{aid}",
+                "snap",
+                durations("snap", "object", bracket=btype, slot=conn.slot, component=kind),
+                ("object",),
+                ga,
+                f"snap {aid}",
+            ),
+            OpInfo(
+                f"snap:{aid}",
+                "snap",
+                f"assembly:{aid}",
+                fixed_host or c,
+                "object",
+                bracket=x,
+                assembly=aid,
+                label=f"snap {c}.{conn.attach_point} into {x}",
+            ),
+        )
+        for p in placed[c]:
+            prec.append(Precedence(p, snap, reason=f"{c} is in place before {aid} is snapped"))
+        for h in others:
+            for p in placed[h]:
+                prec.append(
+                    Precedence(
+                        p, snap, hosting(x, h), reason=f"{h} is in place before {aid} is snapped"
+                    )
+                )
+        prec += [
+            Precedence(s, snap, reason=f"{x} is on its host before {aid}") for s in bracket_snaps[x]
+        ]
+        for k, screw in enumerate(_screws(task, btype, conn.slot), 1):
+            pos = add(
+                Operation(
+                    f"position:{aid}:{k}",
+                    "position_screw",
+                    durations(
+                        "position_screw", "object", bracket=btype, slot=conn.slot, component=kind
+                    ),
+                    ("object",),
+                    ga,
+                    f"position {screw}",
+                ),
+                OpInfo(
+                    f"position:{aid}:{k}",
+                    "position_screw",
+                    f"assembly:{aid}",
+                    fixed_host or c,
+                    "object",
+                    bracket=x,
+                    assembly=aid,
+                    screw=screw,
+                    label=f"position {screw} at {aid}",
+                ),
+            )
+            fas = add(
+                Operation(
+                    f"fasten:{aid}:{k}",
+                    "fasten_screw",
+                    durations(
+                        "fasten_screw", "object", bracket=btype, slot=conn.slot, component=kind
+                    ),
+                    ("object",),
+                    ga,
+                    f"fasten {screw}",
+                ),
+                OpInfo(
+                    f"fasten:{aid}:{k}",
+                    "fasten_screw",
+                    f"assembly:{aid}",
+                    fixed_host or c,
+                    "object",
+                    bracket=x,
+                    assembly=aid,
+                    screw=screw,
+                    label=f"fasten {screw} at {aid}",
+                ),
+            )
+            prec += [Precedence(snap, pos), Precedence(pos, fas)]
+            if k > 1:
+                prec += [
+                    Precedence(f"position:{aid}:{k - 1}", pos),
+                    Precedence(f"fasten:{aid}:{k - 1}", fas),
+                ]
+        # The move that makes the assembly: the host's or the component's, whichever is later.
+        for h in others:
+            g = hosting(x, h)
+            for mover, other, sign in ((c, h, 1.0), (h, c, -1.0)):
+                if not scene.fixtures_hold:
+                    for p in placed[other]:
+                        prec.append(
+                            Precedence(
+                                f"hold:{mover}",
+                                f"snap:{aid}",
+                                (*g, literal(p, mover)),
+                                reason=f"{mover}'s move makes {aid}",
+                            )
+                        )
+                if direction is not None:
+                    d = tuple(sign * v for v in direction)
+                    requirements[mover].append((d, other, g, aid))  # type: ignore[arg-type]
+
+    # ---------------------------------------------- moves after a neighbour, mating
+    neighbours: dict[str, set[str]] = defaultdict(set)
+    shared: dict[tuple[str, str], list[str]] = defaultdict(list)
+    for x, hs in cand.items():
+        comps = sorted({c.component for c in design.joined(x)})
+        for h in hs:
+            for c in comps:
+                if c != h:
+                    neighbours[h].add(c)
+                    neighbours[c].add(h)
+        for i, a in enumerate(comps):
+            for b in comps[i + 1 :]:
+                shared[(a, b)].append(x)
+                shared[(b, a)].append(x)
+    fixed = all(len(h) == 1 for h in cand.values())
+    for e in elements:
+        ns = sorted(neighbours[e])
+        if not ns:
+            continue
+        if fixed:
+            after.append(
+                AfterOneOf(
+                    f"move:{e}",
+                    tuple(p for n in ns for p in placed[n]),
+                    reason=f"{e} moves after at least one neighbour is in place",
+                )
+            )
+            continue
+        # With host choices, the neighbour a move follows is a choice of its own, and it
+        # must be a neighbour under the hosts chosen.
+        opts = (*ns, "none") if e in anchor_options else tuple(ns)
+        choices.append(Choice(f"parent:{e}", opts))
+        if e in anchor_options:
+            forbidden.append(
+                Forbidden(
+                    (~Guard.pick("anchor", e), Guard.pick(f"parent:{e}", "none")),
+                    f"{e} moves after a neighbour",
+                )
+            )
+        for n in ns:
+            gp = Guard.pick(f"parent:{e}", n)
+            if e in anchor_options:
+                forbidden.append(
+                    Forbidden((Guard.pick("anchor", e), gp), f"the anchor {e} does not move")
+                )
+            for p in placed[n]:
+                prec.append(
+                    Precedence(
+                        p,
+                        f"move:{e}",
+                        (gp,),
+                        reason=f"{e} moves after its neighbour {n} is in place",
+                    )
+                )
+            per_bracket = [[h for h in cand[x] if h not in (e, n)] for x in shared[(e, n)]]
+            if all(per_bracket):
+                for combo in itertools.product(*per_bracket):
+                    guards = (
+                        gp,
+                        *(
+                            Guard.pick(f"host:{x}", h)
+                            for x, h in zip(shared[(e, n)], combo, strict=True)
+                        ),
+                    )
+                    forbidden.append(
+                        Forbidden(guards, f"{n} is not a neighbour of {e} under these hosts")
+                    )
+
+    mating: list[MatingRule] = []
+    for e in elements:
+        reqs = requirements[e]
+        for i, (d1, o1, g1, a1) in enumerate(reqs):
+            for d2, o2, g2, a2 in reqs[i + 1 :]:
+                if a1 == a2 or _angle(d1, d2) <= MATING_TOLERANCE_DEG or _contradicts(g1, g2):
+                    continue
+                pair = (o1,) if o1 == o2 else tuple(sorted((o1, o2)))
+                reason = (
+                    f"{e} cannot mate with {' and '.join(pair)} in one move: {a1} needs the approach "
+                    f"{_fmt(d1)}, {a2} needs {_fmt(d2)}"
+                )
+                mating.append(MatingRule(e, pair, reason))
+                for p1 in placed[o1]:
+                    for p2 in placed[o2]:
+                        lits = {literal(p1, e), literal(p2, e)}
+                        guards = tuple(dict.fromkeys((*g1, *g2, *sorted(lits, key=str))))
+                        forbidden.append(Forbidden(guards, reason))
+
+    agents = tuple(Agent(a.name, a.kind) for a in scene.agents)
+    model = SchedulingModel(
+        agents=agents,
+        operations=tuple(ops),
+        choices=tuple(choices),
+        precedences=tuple(prec),
+        after_one_of=tuple(after),
+        zones=(*scene.zones, *build_zones),
+        resources=tuple(Resource(s) for s in spots),
+        spans=tuple(spans),
+        orders=tuple(orders.values()),
+        forbidden=tuple(forbidden),
+    )
+    return OperationsModel(
+        task.name,
+        recipe,
+        model,
+        tuple(info),
+        tuple(asm_infos),
+        tuple(mating),
+        tuple((e, tuple(sorted(neighbours[e]))) for e in elements),
+        tuple(sorted(cand.items())),
+    )
+
+
+def _contradicts(g1: tuple[Guard, ...], g2: tuple[Guard, ...]) -> bool:
+    """Two host guards that cannot hold together (one bracket, two hosts)."""
+    picks = {}
+    for g in (*g1, *g2):
+        if g.option is not None and not g.negated:
+            if picks.get(g.name, g.option) != g.option:
+                return True
+            picks[g.name] = g.option
+    return False
+
+
+def _screws(task: Task, bracket: str, slot: str) -> list[str]:
+    """The screws one connection takes, one entry per screw."""
+    return [screw for screw, n in task.screws_for(bracket, slot) for _ in range(n)]
+
+
+def human_idle_bound(om: OperationsModel) -> float:
+    """A lower bound on the makespan from the human side, in seconds; 0 when unsure.
+
+    Valid when transfers and moves are robot-only and every other operation needs a
+    human (the default templates). Then, whatever the anchor ``a`` and the hosts:
+
+    - before the first human operation the robots bring at least a body and a bracket
+      (a snap needs both; everything else waits for a snap or a move): two transfers
+      in a row with one robot, one with several;
+    - during the last move every human is idle: the move blocks the object area, and
+      every build at a spot is finished before its element moves;
+    - the humans share their work: at least its total divided by their number, where
+      each bracket costs the least, over its possible hosts, of its build on the host
+      (at a spot, or in the object for the anchor) and its assemblies to the others.
+
+    The bound is the least over the anchors of load / humans + head + the shortest
+    move of a non-anchor element.
+    """
+    model = om.model
+    kinds = {a.name: a.kind for a in model.agents}
+    humans = sum(1 for k in kinds.values() if k == "human")
+    robots = sum(1 for k in kinds.values() if k == "robot")
+    if not humans or not robots:
+        return 0.0
+    transfers: list[float] = []
+    moves: dict[str, float] = {}
+    human: dict[str, float] = {}
+    for op in model.operations:
+        option_kinds = [{kinds.get(a, a) for a in o.agents} for o in op.options]
+        if op.kind in ("transfer", "move"):
+            if any(k != {"robot"} for k in option_kinds):
+                return 0.0
+            (transfers if op.kind == "transfer" else []).append(min(o.seconds for o in op.options))
+            if op.kind == "move":
+                moves[om.op(op.id).element] = min(o.seconds for o in op.options)
+        elif any("human" not in k for k in option_kinds):
+            return 0.0
+        else:
+            human[op.id] = min(
+                o.seconds * sum(1 for a in o.agents if kinds.get(a, a) == "human")
+                for o in op.options
+            )
+    if len(transfers) < 2:
+        return 0.0
+    transfers.sort()
+    head = transfers[0] + transfers[1] if robots == 1 else transfers[0]
+    cand = dict(om.candidates)
+    anchors = next(c.options for c in model.choices if c.name == "anchor")
+    best = math.inf
+    for anchor in anchors:
+        # build[x][h]: the bracket's build operations on host h; asm[x][c]: its assembly to c.
+        build: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
+        asm: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
+        other = 0.0
+        for op in model.operations:
+            if op.id not in human or not _present_with(op, anchor):
+                continue
+            meaning = om.op(op.id)
+            if meaning.assembly is not None:
+                c = meaning.assembly.split(":", 1)[1].rsplit(".", 1)[0]
+                asm[meaning.bracket or ""][c] += human[op.id]
+            elif meaning.bracket is not None:
+                build[meaning.bracket][meaning.element] += human[op.id]
+            else:
+                other += human[op.id]
+        load = other
+        for x, hosts in cand.items():
+            load += min(build[x][h] + sum(v for c, v in asm[x].items() if c != h) for h in hosts)
+        others = [d for e, d in moves.items() if e != anchor]
+        best = min(best, load / humans + head + (min(others) if others else 0.0))
+    return 0.0 if best is math.inf else best
+
+
+def _present_with(op: Operation, anchor: str) -> bool:
+    """Whether ``op`` is present when ``anchor`` is the anchor (other guards: maybe)."""
+    return not any(g.name == "anchor" and (g.option == anchor) == g.negated for g in op.guard)
