@@ -287,3 +287,49 @@ def _describe(atom: Atom, prog: Program, design: Design) -> str:
         return f"bracket {b} ({design.type_of(b)}, joining {held}) needs a host"
     comp = str(args[0])
     return f"component {comp} ({design.kind_of(comp)}) must match an allowed part (parts.allowed)"
+
+
+_FIX = "#external _fix(X,H) : joins(X,_,H,_).\n:- _fix(X,H), not host(X,H).\n"
+
+
+def _fixing_program(task: Task, design: Design, rules: Sequence[str | Path]) -> Program:
+    prog = Program(["recipes.lp"], [*recipe_facts(task, design), _FIX])
+    prog.add_user_rules(rules)
+    prog.ground()
+    return prog
+
+
+def check_recipe(
+    task: Task, design: Design, rules: Sequence[str | Path], hosts: dict[str, str]
+) -> tuple[bool, tuple[tuple[str, str], ...]]:
+    """Whether the rules allow a host choice; if not, a minimal set of its hosts that
+    they reject together (clingo's core, shrunk by deletion), to cut it as a whole."""
+    prog = _fixing_program(task, design, rules)
+    base = _assumptions(prog)
+    fixes: list[Atom] = [("_fix", (b, h)) for b, h in sorted(hosts.items())]
+    out = prog.solve(limit=1, assumptions=[*base, *fixes])
+    if out.satisfiable:
+        return True, ()
+    core = [a for a in out.core if a[0] == "_fix"] or fixes
+    for atom in list(core):
+        trial = [a for a in core if a != atom]
+        if not prog.solve(limit=1, assumptions=[*base, *trial]).satisfiable:
+            core = trial
+    return False, tuple((str(a[1][0]), str(a[1][1])) for a in core)
+
+
+def host_domains(
+    task: Task, design: Design, rules: Sequence[str | Path]
+) -> dict[str, tuple[str, ...]]:
+    """For every bracket, the components that host it in at least one recipe under the
+    rules: the unary rules (a bracket never on a panel) become domains."""
+    prog = _fixing_program(task, design, rules)
+    base = _assumptions(prog)
+    out: dict[str, tuple[str, ...]] = {}
+    for b, _t in design.brackets:
+        keep = []
+        for h in sorted({c.component for c in design.joined(b)}):
+            if prog.solve(limit=1, assumptions=[*base, ("_fix", (b, h))]).satisfiable:
+                keep.append(h)
+        out[b] = tuple(keep)
+    return out

@@ -72,7 +72,100 @@ def _parser() -> _Parser:
         help="one recipe per strategy (symmetry broken in clingo)",
     )
     r.set_defaults(run=_cmd_recipes)
+
+    g = sub.add_parser("graph", parents=[common], help="the planning graph of a recipe")
+    g.add_argument("task", metavar="TASK")
+    g.add_argument(
+        "--recipe", metavar="ID", help="a recipe id, or hosts BRACKET=HOST,... (default: the first)"
+    )
+    g.add_argument(
+        "--anchor", metavar="ELEMENT", help="the element built in place (default: most brackets)"
+    )
+    g.add_argument("--format", choices=("dot", "graphml", "json", "png"), default=None)
+    g.add_argument("--expand", action="store_true", help="show every operation, coloured by agent")
+    g.add_argument("--out", metavar="FILE", help="write here (the format follows the suffix)")
+    g.add_argument("--scene", metavar="FILE")
+    g.add_argument("--design", type=_positive, default=None, metavar="N")
+    g.set_defaults(run=_cmd_graph)
+
+    pl = sub.add_parser(
+        "plans", parents=[common], help="task plans: orders of a recipe's operations"
+    )
+    pl.add_argument("task", metavar="TASK")
+    pl.add_argument("--recipe", metavar="ID")
+    pl.add_argument("--anchor", metavar="ELEMENT")
+    pl.add_argument(
+        "--limit", type=_positive, default=3, help="how many plans to print (default 3)"
+    )
+    pl.add_argument("--scene", metavar="FILE")
+    pl.add_argument("--design", type=_positive, default=None, metavar="N")
+    pl.set_defaults(run=_cmd_plans)
+
+    s = sub.add_parser("schedule", parents=[common], help="schedule one recipe with CP-SAT")
+    s.add_argument("task", metavar="TASK")
+    s.add_argument("--recipe", metavar="ID")
+    s.add_argument("--scene", metavar="FILE")
+    s.add_argument(
+        "--time-limit",
+        type=_positive_float,
+        default=10.0,
+        metavar="S",
+        help="deterministic seconds (default 10)",
+    )
+    s.add_argument("--workers", type=_positive, default=1, metavar="N")
+    s.add_argument("--seed", type=_nonnegative, default=0, metavar="N")
+    s.add_argument("--json", action="store_true")
+    s.add_argument("--gantt", metavar="FILE", help="write the Gantt chart (.png or .svg)")
+    s.add_argument("--design", type=_positive, default=None, metavar="N")
+    s.set_defaults(run=_cmd_schedule)
+
+    v = sub.add_parser("solve", parents=[common], help="the best plans: task to ranked schedules")
+    v.add_argument("task", metavar="TASK")
+    v.add_argument(
+        "--top", type=_positive, default=3, metavar="K", help="how many plans (default 3)"
+    )
+    v.add_argument("--out", metavar="DIR", help="write plans.json, Gantt charts and graphs here")
+    v.add_argument("--json", action="store_true", help="print plans.json on stdout")
+    v.add_argument("--scene", metavar="FILE")
+    v.add_argument("--rules", action="append", default=[], metavar="FILE.lp")
+    v.add_argument(
+        "--objective", choices=("makespan",), default="makespan", help="what ranks plans"
+    )
+    v.add_argument(
+        "--time-limit",
+        type=_positive_float,
+        default=10.0,
+        metavar="S",
+        help="per schedule, deterministic seconds",
+    )
+    v.add_argument("--workers", type=_positive, default=1, metavar="N")
+    v.add_argument("--seed", type=_nonnegative, default=0, metavar="N")
+    v.add_argument(
+        "--method",
+        choices=("enumerate", "choose"),
+        default=None,
+        help="default: by the number of recipes",
+    )
+    v.add_argument(
+        "--sample",
+        type=_nonnegative,
+        default=0,
+        metavar="N",
+        help="also schedule N random recipes (choose)",
+    )
+    v.add_argument("--design", type=_positive, default=None, metavar="N")
+    v.set_defaults(run=_cmd_solve)
     return p
+
+
+def _positive_float(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, found {text!r}") from None
+    if not x > 0 or x != x or x == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, found {text}")
+    return x
 
 
 def _nonnegative(text: str) -> int:
@@ -278,6 +371,243 @@ def _print_recipes(task: Any, design: Any, result: Any) -> None:
         print(f"  elements    {elems}")
         asm = ", ".join(f"{a.bracket}: {a.elements[0]}-{a.elements[1]}" for a in r.assemblies)
         print(f"  assemblies  {asm}")
+
+
+# ---------------------------------------------------------- graph, plans, schedule
+
+
+def _recipe_and_ops(
+    args: argparse.Namespace, progress: Progress
+) -> tuple[Any, Any, Any, Any] | None:
+    from tmp.operations import build_operations
+    from tmp.pipeline import NoDesign, find_recipe, load_design, load_scene_or_default
+
+    scene = load_scene_or_default(args.scene)
+    try:
+        task, design = load_design(args.task, args.design, progress=progress.say)
+        for w in task.warnings:
+            progress.warn(w)
+        recipe = find_recipe(task, design, args.recipe)
+    except NoDesign as exc:
+        print(f"{args.task}: {exc}")
+        return None
+    om = build_operations(task, design, scene, recipe)
+    anchor = getattr(args, "anchor", None)
+    if anchor is not None and anchor not in {e.id for e in recipe.elements}:
+        raise _BadFlag(f"--anchor: {anchor!r} is not an element of recipe {recipe.id}")
+    return task, design, recipe, om
+
+
+class _BadFlag(TmpError):
+    pass
+
+
+def _cmd_graph(args: argparse.Namespace, progress: Progress) -> int:
+    from tmp import graph as pg
+    from tmp.io import atomic_write
+
+    loaded = _recipe_and_ops(args, progress)
+    if loaded is None:
+        return EXIT_UNSOLVED
+    _task, _design, recipe, om = loaded
+    g = pg.planning_graph(om, args.anchor)
+    fmt = args.format
+    if fmt is None:
+        suffix = args.out.rsplit(".", 1)[-1].lower() if args.out and "." in args.out else "png"
+        fmt = suffix if suffix in ("dot", "graphml", "json", "png") else None
+        if fmt is None:
+            raise _BadFlag(
+                f"--out {args.out}: give --format (dot, graphml, json, png) or a matching suffix"
+            )
+    if fmt == "png":
+        data: bytes | str = pg.draw_png(g, args.out or "", expand=args.expand)
+    elif fmt == "dot":
+        data = pg.to_dot(g, expand=args.expand)
+    elif fmt == "graphml":
+        data = pg.to_graphml(g)
+    else:
+        data = dumps_json(pg.to_json(g))
+    if args.out:
+        atomic_write(args.out, data)
+        counts = ", ".join(f"{k} {v}" for k, v in pg.counts(g).items())
+        print(f"{args.out}: recipe {recipe.id}, anchor {g.graph['anchor']}: {counts}")
+    elif isinstance(data, bytes):
+        raise _BadFlag("--format png needs --out FILE")
+    else:
+        print(data, end="")
+    return EXIT_OK
+
+
+def _cmd_plans(args: argparse.Namespace, progress: Progress) -> int:
+    from itertools import islice
+
+    from tmp import graph as pg
+
+    loaded = _recipe_and_ops(args, progress)
+    if loaded is None:
+        return EXIT_UNSOLVED
+    _task, _design, recipe, om = loaded
+    g = pg.planning_graph(om, args.anchor)
+    count = pg.count_plans(g)
+    number = f"{int(count.value)}" if count.exact else f"about {count.value:.3g}"
+    print(f"recipe {recipe.id}, anchor {g.graph['anchor']}: {number} task plans ({count.method})")
+    for i, plan in enumerate(islice(pg.task_plans(g), args.limit), 1):
+        print(f"plan {i}: " + " > ".join(plan))
+    return EXIT_OK
+
+
+def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
+    from tmp.io import atomic_write
+    from tmp.pipeline import gantt_bytes, schedule_recipe
+
+    loaded = _recipe_and_ops(args, progress)
+    if loaded is None:
+        return EXIT_UNSOLVED
+    task, design, recipe, _om = loaded
+    from tmp.pipeline import load_scene_or_default
+
+    scene = load_scene_or_default(args.scene)
+    progress.say(f"{task.name}: scheduling recipe {recipe.id} (time limit {args.time_limit})")
+    result = schedule_recipe(task, design, recipe, scene, args.time_limit, args.workers, args.seed)
+    sched = result.schedule
+    progress.say(
+        f"{task.name}: {sched.status}, makespan {sched.makespan}, bound {sched.lower_bound}"
+    )
+    if result.violations:
+        for v in result.violations:
+            print(f"validator: {v}", file=sys.stderr)
+        raise _BadFlag("the schedule failed validation (a bug: please report it)")
+    if args.gantt and sched.status.has_solution:
+        fmt = "svg" if args.gantt.lower().endswith(".svg") else "png"
+        atomic_write(args.gantt, gantt_bytes(sched, fmt, f"{task.name} recipe {recipe.id}"))
+    if args.json:
+        doc = {
+            "task": task.name,
+            "recipe": recipe.id,
+            "sequential": result.sequential,
+            **sched.to_dict(timing=False),
+        }
+        print(dumps_json(doc), end="")
+    else:
+        _print_schedule(task, recipe, result)
+    return EXIT_OK if sched.status.has_solution else EXIT_UNSOLVED
+
+
+def _print_schedule(task: Any, recipe: Any, result: Any) -> None:
+    s = result.schedule
+    if not s.status.has_solution:
+        why = "; ".join(str(c) for c in s.conflict) or "no schedule found within the time limit"
+        print(f"{task.name} recipe {recipe.id}: {s.status}: {why}")
+        return
+    print(
+        f"{task.name} recipe {recipe.id}: {s.status}, makespan {s.makespan:.1f} s, bound {s.lower_bound:.1f} s, "
+        f"gap {100 * (s.gap or 0):.1f} %; sequential lead time {result.sequential:.1f} s"
+    )
+    print(f"  anchor {s.choice('anchor')}; {len(s.operations)} operations")
+    for a in s.agents:
+        busy = sum(op.end - op.start for op in s.operations if a.name in op.agents)
+        print(f"  {a.name:10s} ({a.kind}) busy {busy:7.1f} s, idle {s.makespan - busy:7.1f} s")
+
+
+def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
+    from tmp import graph as pg
+    from tmp.io import atomic_write, atomic_write_json
+    from tmp.outputs import plans_document
+    from tmp.pipeline import NoDesign, gantt_bytes, load_design, load_scene_or_default
+    from tmp.plans import rank
+
+    scene = load_scene_or_default(args.scene)
+    for r in args.rules:
+        from pathlib import Path
+
+        if not Path(r).is_file():
+            raise _BadFlag(f"{r}: no such rule file")
+    try:
+        task, design = load_design(args.task, args.design, progress=progress.say)
+    except NoDesign as exc:
+        print(f"{args.task}: {exc}")
+        return EXIT_UNSOLVED
+    for w in task.warnings:
+        progress.warn(w)
+    ranking = rank(
+        task,
+        design,
+        scene,
+        args.rules,
+        top=args.top,
+        time_limit=args.time_limit,
+        workers=args.workers,
+        seed=args.seed,
+        progress=progress.say,
+        method=args.method,
+        sample=args.sample,
+    )
+    settings = {
+        "time_limit": args.time_limit,
+        "workers": args.workers,
+        "seed": args.seed,
+        "scene": scene.name,
+        "objective": args.objective,
+    }
+    doc = plans_document(ranking, settings)
+    if args.out:
+        from pathlib import Path
+
+        out = Path(args.out)
+        for plan in ranking.plans:
+            title = f"{task.name} plan {plan.rank}: recipe {plan.recipe.id}, makespan {plan.makespan:.1f} s"
+            for fmt in ("png", "svg"):
+                atomic_write(
+                    out / f"plan_{plan.rank}.{fmt}", gantt_bytes(plan.schedule, fmt, title)
+                )
+            anchor = dict(plan.schedule.choices)["anchor"]
+            from tmp.operations import build_operations
+
+            om = build_operations(task, design, scene, plan.recipe)
+            atomic_write(
+                out / f"graph_{plan.rank}.png", pg.draw_png(pg.planning_graph(om, anchor), "")
+            )
+        atomic_write_json(out / "plans.json", doc)
+        progress.say(f"{task.name}: wrote {out / 'plans.json'} and {2 * len(ranking.plans)} charts")
+    if args.json:
+        print(dumps_json(doc), end="")
+    else:
+        _print_ranking(ranking)
+    return EXIT_OK if ranking.plans else EXIT_UNSOLVED
+
+
+def _print_ranking(ranking: Any) -> None:
+    if not ranking.plans:
+        print(f"{ranking.task}: no plan: {ranking.reason}")
+        return
+    count = "?" if ranking.recipes is None else f"{ranking.recipes}"
+    print(
+        f"{ranking.task}: {count} recipes, {ranking.strategies if ranking.strategies is not None else '?'} strategies; "
+        f"method {ranking.method}, {ranking.scheduled} schedules solved"
+    )
+    if ranking.spread is not None:
+        best, worst = ranking.spread
+        print(
+            f"  makespan {best:.1f} s to {worst:.1f} s {ranking.spread_note}: the choice of recipe is worth {worst - best:.1f} s"
+        )
+    for p in ranking.plans:
+        s = p.schedule
+        hosted = "; ".join(
+            f"{e.body}+{','.join(e.brackets)}" for e in p.recipe.elements if e.brackets
+        )
+        print(
+            f"plan {p.rank}: recipe {p.recipe.id} (strategy {p.strategy}), anchor {dict(s.choices)['anchor']}"
+        )
+        print(f"  {hosted}")
+        from tmp.plans import sequential_time
+
+        print(
+            f"  makespan {s.makespan:.1f} s, bound {s.lower_bound:.1f} s, gap {100 * (s.gap or 0):.1f} % ({s.status}); "
+            f"sequential lead time {sequential_time(s):.1f} s"
+        )
+        for a in s.agents:
+            busy = sum(op.end - op.start for op in s.operations if a.name in op.agents)
+            print(f"  {a.name:10s} ({a.kind}) busy {busy:7.1f} s, idle {s.makespan - busy:7.1f} s")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,107 @@
+"""`coassembly solve` and `schedule` end to end on small tasks; outputs and their schema."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+from pathlib import Path
+
+import jsonschema
+import pytest
+
+from asp.design import derive_designs
+from asp.recipes import enumerate_recipes
+from asp.task import load_task
+from cpsat import solve, validate
+from tmp.cli import main
+from tmp.io import atomic_write
+from tmp.operations import build_operations, human_idle_bound
+from tmp.scene import load_scene
+
+ROOT = Path(__file__).resolve().parents[2]
+TINY = ROOT / "tasks" / "tiny" / "two_designs.yaml"
+SCHEMA = json.loads((ROOT / "docs" / "plans.schema.json").read_text())
+
+
+def test_solve_writes_valid_plans(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out"
+    assert main(["solve", str(TINY), "--out", str(out), "-q", "--time-limit", "5"]) == 0
+    doc = json.loads((out / "plans.json").read_text())
+    jsonschema.validate(doc, SCHEMA)
+    assert doc["task"] == "two_designs" and doc["method"] == "enumerate" and doc["recipes"] == 4
+    makespans = [p["makespan"] for p in doc["plans"]]
+    assert makespans == sorted(makespans) and len(doc["plans"]) == min(3, doc["strategies"])
+    assert len({p["strategy"] for p in doc["plans"]}) == len(doc["plans"])
+    for p in doc["plans"]:
+        assert (out / f"plan_{p['rank']}.png").stat().st_size > 1000
+        assert (out / f"plan_{p['rank']}.svg").read_text().startswith("<?xml")
+        assert (out / f"graph_{p['rank']}.png").exists()
+        ids = {op["id"] for op in p["operations"]}
+        by_id = {op["id"]: op for op in p["operations"]}
+        for op in p["operations"]:
+            for before in op["after"]:
+                assert before in ids and by_id[before]["end"] <= op["start"] + 1e-9
+    assert not list(out.glob(".*.part"))
+    summary = capsys.readouterr().out
+    assert "plan 1:" in summary and "sequential lead time" in summary
+
+
+def test_solve_is_reproducible(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["solve", str(TINY), "--json", "-q", "--time-limit", "5"]) == 0
+    first = capsys.readouterr().out
+    assert main(["solve", str(TINY), "--json", "-q", "--time-limit", "5"]) == 0
+    assert capsys.readouterr().out == first
+
+
+def test_schedule_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    gantt = tmp_path / "g.svg"
+    assert main(["schedule", str(TINY), "--json", "-q", "--gantt", str(gantt)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["status"] == "optimal" and doc["makespan"] >= doc["lower_bound"] > 0
+    assert gantt.read_text().startswith("<?xml")
+
+
+def test_bad_flags_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["solve", str(TINY), "--top", "0"]) == 2
+    assert main(["solve", str(TINY), "--time-limit", "-1"]) == 2
+    assert main(["solve", str(TINY), "--rules", "missing.lp", "-q"]) == 2
+    assert main(["schedule", str(TINY), "--recipe", "rdeadbeef00", "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "--top" in err and "--time-limit" in err and "missing.lp" in err and "rdeadbeef00" in err
+
+
+def test_interrupted_write_leaves_no_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Ctrl-C while the bytes go to disk: the target keeps its old content (or stays absent)."""
+    import os
+
+    target = tmp_path / "plans.json"
+
+    def interrupted(_fd: int) -> None:
+        raise KeyboardInterrupt
+
+    with monkeypatch.context() as m:
+        m.setattr(os, "fsync", interrupted)
+        with pytest.raises(KeyboardInterrupt):
+            atomic_write(target, "new")
+    assert not list(tmp_path.iterdir())
+    atomic_write(target, "old")
+    with monkeypatch.context() as m:
+        m.setattr(os, "fsync", interrupted)
+        with pytest.raises(KeyboardInterrupt):
+            atomic_write(target, "new")
+    assert target.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["plans.json"]
+
+
+@pytest.mark.parametrize("name", ["tiny/two_designs", "tiny/pair"])
+def test_human_idle_bound_is_sound(name: str) -> None:
+    """The bound never exceeds an optimum that CP-SAT proves without it."""
+    task = load_task(ROOT / "tasks" / f"{name}.yaml")
+    design = derive_designs(task).designs[0]
+    for recipe in enumerate_recipes(task, design, limit=0).recipes:
+        om = build_operations(task, design, load_scene(), recipe)
+        plain = solve(om.model, time_limit=20)
+        assert str(plain.status) == "optimal"
+        bound = human_idle_bound(om)
+        assert bound <= plain.makespan + 1e-9
+        hinted = solve(replace(om.model, known_lower_bound=bound), time_limit=20)
+        assert hinted.makespan == plain.makespan and not validate(om.model, hinted)

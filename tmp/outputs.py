@@ -1,0 +1,117 @@
+"""The documents ``coassembly solve`` writes: ``plans.json`` (docs/outputs.md).
+
+Plain dicts built from frozen results; the CLI writes them atomically. Times are in
+seconds. The JSON Schema is ``docs/plans.schema.json``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from cpsat import Guard, Schedule
+from tmp.operations import OperationsModel
+from tmp.plans import Plan, Ranking, sequential_time
+
+SCHEMA_VERSION = 1
+
+
+def _holds(guard: Guard, choices: dict[str, str], orders: dict[str, bool]) -> bool:
+    value = (
+        orders.get(guard.name, False)
+        if guard.option is None
+        else choices.get(guard.name) == guard.option
+    )
+    return value != guard.negated
+
+
+def waits_for(om: OperationsModel, schedule: Schedule) -> dict[str, list[str]]:
+    """For every scheduled operation, the operations it waits for under the choices made."""
+    choices = dict(schedule.choices)
+    orders = dict(schedule.orders)
+    present = {op.id: op for op in schedule.operations}
+    out: dict[str, list[str]] = {op_id: [] for op_id in present}
+    for p in om.model.precedences:
+        if (
+            p.before in present
+            and p.after in present
+            and all(_holds(g, choices, orders) for g in p.guard)
+        ):
+            out[p.after].append(p.before)
+    for rule in om.model.after_one_of:
+        if rule.op not in present:
+            continue
+        done = [
+            c
+            for c in rule.candidates
+            if c in present and present[c].end <= present[rule.op].start + 1e-9
+        ]
+        if done:
+            out[rule.op].append(max(done, key=lambda c: (present[c].end, c)))
+    return {k: sorted(set(v)) for k, v in out.items()}
+
+
+def plan_document(plan: Plan) -> dict[str, Any]:
+    """One plan of ``plans.json``."""
+    s = plan.schedule
+    om = plan.operations
+    after = waits_for(om, s)
+    zones = {op.id: list(op.zones) for op in om.model.operations}
+    spot_of = {
+        span.id[len("spot:") :]: span.resource for span in s.spans if span.id.startswith("spot:")
+    }
+    assert s.makespan is not None
+    operations = []
+    for op in s.operations:
+        meaning = om.op(op.id)
+        spot = spot_of.get(meaning.element) if meaning.where == "build_spot" else None
+        operations.append(
+            {
+                "id": op.id,
+                "kind": op.kind,
+                "label": meaning.label,
+                "subtask": meaning.subtask,
+                "agents": list(op.agents),
+                "start": op.start,
+                "end": op.end,
+                "after": after[op.id],
+                "zones": [spot if z.startswith("build:") and spot else z for z in zones[op.id]],
+                "spot": spot,
+            }
+        )
+    agents = []
+    for a in s.agents:
+        busy = sum(op.end - op.start for op in s.operations if a.name in op.agents)
+        agents.append({"name": a.name, "kind": a.kind, "busy": busy, "idle": s.makespan - busy})
+    return {
+        "rank": plan.rank,
+        "recipe": plan.recipe.to_dict(),
+        "strategy": plan.strategy,
+        "members_scheduled": plan.members_scheduled,
+        "makespan": s.makespan,
+        "lower_bound": s.lower_bound,
+        "gap": s.gap,
+        "status": str(s.status),
+        "sequential": sequential_time(s),
+        "anchor": dict(s.choices)["anchor"],
+        "agents": agents,
+        "operations": operations,
+    }
+
+
+def plans_document(ranking: Ranking, settings: dict[str, Any]) -> dict[str, Any]:
+    """The whole ``plans.json``: best plans first."""
+    return {
+        "schema_version": SCHEMA_VERSION,
+        "task": ranking.task,
+        "method": ranking.method,
+        "recipes": ranking.recipes,
+        "strategies": ranking.strategies,
+        "scheduled": ranking.scheduled,
+        "cuts": ranking.cuts,
+        "spread": None
+        if ranking.spread is None
+        else {"best": ranking.spread[0], "worst": ranking.spread[1], "over": ranking.spread_note},
+        "settings": settings,
+        "reason": ranking.reason,
+        "plans": [plan_document(p) for p in ranking.plans],
+    }

@@ -1,0 +1,148 @@
+"""The composition root: task → design → recipe → operations → schedule.
+
+The only module besides the CLI that uses ``asp``, ``cpsat`` and the operations model
+together. Every function takes plain arguments and returns frozen results, so the CLI,
+the benchmarks and the tests share one path through the stages.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from asp.design import Design, derive_designs
+from asp.recipes import Recipe, build_recipe, enumerate_recipes
+from asp.task import Task, load_task
+from cpsat import Schedule, SolveStatus, plot_gantt, solve, validate
+from tmp.errors import TmpError
+from tmp.operations import OperationsModel, build_operations
+from tmp.scene import DEFAULT_SCENE, Scene, load_scene
+
+RECIPE_SEARCH_LIMIT = 200_000
+
+
+class RecipeNotFound(TmpError):
+    """``--recipe`` names no recipe of the task (bad input: exit status 2)."""
+
+
+class NoDesign(Exception):
+    """The task has no single design to work on (an outcome, exit status 1)."""
+
+
+@dataclass(frozen=True)
+class Loaded:
+    """A task with its design and one recipe."""
+
+    task: Task
+    design: Design
+    recipe: Recipe
+
+
+def load_design(
+    path: str | Path, design: int | None = None, progress: Callable[[str], None] | None = None
+) -> tuple[Task, Design]:
+    """The task and its design; NoDesign when there is none or several to choose from."""
+    task = load_task(path)
+    result = derive_designs(task, progress=progress)
+    if result.status == "none":
+        raise NoDesign(result.reason)
+    if design is not None:
+        if design > len(result.designs):
+            raise NoDesign(f"--design {design}: there are only {len(result.designs)} designs")
+        return task, result.designs[design - 1]
+    if result.status == "ambiguous":
+        raise NoDesign(result.reason)
+    return task, result.designs[0]
+
+
+def find_recipe(task: Task, design: Design, spec: str | None) -> Recipe:
+    """The recipe named by ``spec``: an id from ``coassembly recipes`` or a host list
+    ``BRACKET=HOST,...`` (every bracket once); the first recipe by id when None.
+
+    Raises
+    ------
+    RecipeNotFound
+        When no recipe has that id, or the host list is not a recipe of the design.
+    """
+    if spec and "=" in spec:
+        hosts = {}
+        for part in spec.split(","):
+            bracket, _, host = part.partition("=")
+            hosts[bracket.strip()] = host.strip()
+        brackets = {b for b, _t in design.brackets}
+        if set(hosts) != brackets:
+            missing = sorted(brackets - set(hosts))
+            unknown = sorted(set(hosts) - brackets)
+            raise RecipeNotFound(
+                f"--recipe: {'missing ' + ', '.join(missing) if missing else ''}{'; ' if missing and unknown else ''}{'unknown ' + ', '.join(unknown) if unknown else ''}"
+            )
+        for b, h in hosts.items():
+            if h not in {c.component for c in design.joined(b)}:
+                raise RecipeNotFound(f"--recipe: {b} does not join {h!r}")
+        return build_recipe(design, hosts)
+    result = enumerate_recipes(task, design, limit=RECIPE_SEARCH_LIMIT if spec else 1)
+    if spec is None:
+        return min(result.recipes, key=lambda r: r.id) if result.recipes else _no_recipe()
+    for r in result.recipes:
+        if r.id == spec:
+            return r
+    more = (
+        f" (searched the first {RECIPE_SEARCH_LIMIT}; give the hosts instead: --recipe T1=P,...)"
+        if result.truncated
+        else ""
+    )
+    raise RecipeNotFound(f"--recipe: no recipe {spec!r} in {task.path}{more}")
+
+
+def _no_recipe() -> Recipe:
+    raise NoDesign("the task has no recipe")
+
+
+def load_scene_or_default(path: str | Path | None) -> Scene:
+    """The scene file, or ``scenes/default.yaml``."""
+    return load_scene(path if path is not None else DEFAULT_SCENE)
+
+
+@dataclass(frozen=True)
+class Scheduled:
+    """A recipe's schedule with what it takes to report it."""
+
+    operations: OperationsModel
+    schedule: Schedule
+    violations: tuple[str, ...]
+    sequential: float  # the sum of the durations of the scheduled operations
+
+
+def schedule_recipe(
+    task: Task,
+    design: Design,
+    recipe: Recipe,
+    scene: Scene,
+    time_limit: float = 10.0,
+    workers: int = 1,
+    seed: int = 0,
+) -> Scheduled:
+    """Build the operations model of one recipe, solve it, and validate the result."""
+    om = build_operations(task, design, scene, recipe)
+    schedule = solve(om.model, time_limit=time_limit, workers=workers, seed=seed)
+    violations: tuple[str, ...] = ()
+    sequential = 0.0
+    if schedule.status in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE):
+        violations = tuple(validate(om.model, schedule))
+        sequential = sum(op.end - op.start for op in schedule.operations)
+    return Scheduled(om, schedule, violations, sequential)
+
+
+def gantt_bytes(schedule: Schedule, fmt: str, title: str) -> bytes:
+    """The Gantt chart as PNG or SVG bytes (written atomically by the caller)."""
+    from matplotlib import pyplot as plt
+    from matplotlib import rc_context
+
+    figure = plot_gantt(schedule, title=title)
+    buf = io.BytesIO()
+    with rc_context({"svg.hashsalt": "coassembly"}):
+        figure.savefig(buf, format=fmt, dpi=150, metadata={"Date": None} if fmt == "svg" else None)
+    plt.close(figure)
+    return buf.getvalue()

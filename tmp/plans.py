@@ -1,0 +1,284 @@
+"""The best plans: rank recipes by their optimal schedules, one plan per strategy.
+
+Two ways, chosen by the number of recipes (``docs/outputs.md``):
+
+- **enumerate** (few recipes): schedule every recipe on its own, keep each strategy's
+  best member (members of one strategy can differ: in mating, later in motion), rank
+  the strategies by makespan;
+- **choose** (many recipes, the console): the hosts are choices inside one CP-SAT
+  model. Hosts that no recipe under the rules allows are removed first (the unary
+  rules become domains); a chosen recipe that the rules reject is cut with clingo's
+  core and the model solved again; the next plans exclude every recipe of the
+  strategies already found.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from asp.design import Design
+from asp.recipes import (
+    Recipe,
+    build_recipe,
+    check_recipe,
+    count_without_rules,
+    enumerate_recipes,
+    host_domains,
+)
+from asp.strategies import act, automorphisms, strategy_id
+from asp.task import Task
+from cpsat import Forbidden, Guard, Schedule, solve, validate
+from tmp.operations import OperationsModel, build_operations, human_idle_bound
+from tmp.scene import Scene
+
+ENUMERATE_LIMIT = 64
+"""int: Tasks with at most this many recipes are ranked by scheduling every recipe."""
+
+
+@dataclass(frozen=True)
+class Plan:
+    """One ranked plan: a recipe, its strategy and its schedule."""
+
+    rank: int
+    recipe: Recipe
+    strategy: str
+    operations: OperationsModel
+    schedule: Schedule
+    members_scheduled: int  # how many recipes of the strategy were scheduled
+
+    @property
+    def makespan(self) -> float:
+        assert self.schedule.makespan is not None
+        return self.schedule.makespan
+
+
+@dataclass(frozen=True)
+class Ranking:
+    """The best plans and what the choice of recipe is worth."""
+
+    task: str
+    method: str  # "enumerate" or "choose"
+    plans: tuple[Plan, ...]
+    recipes: int | None
+    strategies: int | None
+    scheduled: int  # schedules solved
+    spread: tuple[float, float] | None  # best and worst makespan over the recipes scheduled
+    spread_note: str
+    cuts: int = 0  # recipes the rules rejected and cut from the model
+    reason: str = ""  # why there is no plan, when there is none
+
+
+def _with_bound(om: OperationsModel) -> OperationsModel:
+    """The model with the human-side bound (tmp.operations) as a known lower bound."""
+    bound = human_idle_bound(om)
+    if bound <= 0:
+        return om
+    return replace(om, model=replace(om.model, known_lower_bound=bound))
+
+
+def schedule_one(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipe: Recipe,
+    time_limit: float,
+    workers: int,
+    seed: int,
+) -> tuple[OperationsModel, Schedule]:
+    """The operations model of one recipe and its schedule, validated."""
+    om = _with_bound(build_operations(task, design, scene, recipe))
+    s = solve(om.model, time_limit=time_limit, workers=workers, seed=seed)
+    if s.status.has_solution:
+        problems = validate(om.model, s)
+        if problems:
+            raise AssertionError(f"the schedule of {recipe.id} breaks its model: {problems[:3]}")
+    return om, s
+
+
+def rank(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    rules: Sequence[str | Path] = (),
+    top: int = 3,
+    time_limit: float = 10.0,
+    workers: int = 1,
+    seed: int = 0,
+    progress: Callable[[str], None] | None = None,
+    method: str | None = None,
+    sample: int = 0,
+) -> Ranking:
+    """The ``top`` best plans, one per strategy (module docstring).
+
+    ``time_limit`` is per schedule; ``sample`` random recipes are also scheduled on
+    their own in the choose method, to report the spread.
+    """
+    say = progress or (lambda _m: None)
+    first = enumerate_recipes(task, design, rules, limit=ENUMERATE_LIMIT + 1)
+    if first.status != "ok":
+        return Ranking(task.name, "enumerate", (), 0, 0, 0, None, "", reason=first.reason)
+    few = first.enumerated <= ENUMERATE_LIMIT and not first.truncated
+    chosen = method or ("enumerate" if few else "choose")
+    if chosen == "enumerate":
+        if not few:
+            first = enumerate_recipes(task, design, rules, limit=0)
+        return _rank_enumerated(
+            task, design, scene, first.recipes, top, time_limit, workers, seed, say, first.distinct
+        )
+    return _rank_chosen(
+        task, design, scene, rules, top, time_limit, workers, seed, say, first, sample
+    )
+
+
+def _rank_enumerated(
+    task, design, scene, recipes, top, time_limit, workers, seed, say, strategies
+) -> Ranking:
+    group = automorphisms(design)
+    best: dict[str, tuple[OperationsModel, Schedule, Recipe]] = {}
+    members: dict[str, int] = {}
+    makespans = []
+    for i, r in enumerate(recipes, 1):
+        om, s = schedule_one(task, design, scene, r, time_limit, workers, seed)
+        say(f"{task.name}: recipe {i}/{len(recipes)} {r.id}: {s.status}, makespan {s.makespan}")
+        if not s.status.has_solution:
+            continue
+        makespans.append(s.makespan)
+        sid = r.strategy or strategy_id(design, group, dict(r.hosts))
+        members[sid] = members.get(sid, 0) + 1
+        if sid not in best or (s.makespan, r.id) < (best[sid][1].makespan, best[sid][2].id):
+            best[sid] = (om, s, r)
+    ordered = sorted(best.items(), key=lambda kv: (kv[1][1].makespan, kv[1][2].id))[:top]
+    plans = tuple(
+        Plan(k, r, sid, om, s, members[sid]) for k, (sid, (om, s, r)) in enumerate(ordered, 1)
+    )
+    spread = (min(makespans), max(makespans)) if makespans else None
+    reason = (
+        ""
+        if plans
+        else "no recipe has a schedule (every one is infeasible; see coassembly schedule)"
+    )
+    return Ranking(
+        task.name,
+        "enumerate",
+        plans,
+        len(recipes),
+        strategies,
+        len(recipes),
+        spread,
+        f"over all {len(recipes)} recipes",
+        reason=reason,
+    )
+
+
+def _rank_chosen(
+    task, design, scene, rules, top, time_limit, workers, seed, say, first, sample
+) -> Ranking:
+    group = automorphisms(design)
+    domains = host_domains(task, design, rules) if rules or task.parts_mode == "manual" else None
+    say(f"{task.name}: choosing the recipe inside CP-SAT ({len(group)} automorphisms)")
+    base = build_operations(task, design, scene, candidates=domains)
+    bound = human_idle_bound(base)
+    cuts: list[Forbidden] = []
+    plans: list[Plan] = []
+    solved = 0
+    cut_count = 0
+    while len(plans) < top:
+        model = replace(
+            base.model, forbidden=(*base.model.forbidden, *cuts), known_lower_bound=bound
+        )
+        s = solve(model, time_limit=time_limit, workers=workers, seed=seed)
+        solved += 1
+        if not s.status.has_solution:
+            break
+        problems = validate(model, s)
+        if problems:
+            raise AssertionError(f"the schedule breaks its model: {problems[:3]}")
+        hosts = {b: hs[0] for b, hs in base.candidates if len(hs) == 1}
+        hosts.update(
+            {name[len("host:") :]: opt for name, opt in s.choices if name.startswith("host:")}
+        )
+        ok, core = (
+            check_recipe(task, design, rules, hosts)
+            if rules or task.parts_mode == "manual"
+            else (True, ())
+        )
+        if not ok:
+            cut_count += 1
+            say(
+                f"{task.name}: the rules reject the chosen recipe; cut {', '.join(f'{b}={h}' for b, h in core)}"
+            )
+            cuts.append(
+                Forbidden(
+                    tuple(Guard.pick(f"host:{b}", h) for b, h in core), "rejected by the rules"
+                )
+            )
+            continue
+        recipe = build_recipe(design, hosts)
+        sid = strategy_id(design, group, hosts)
+        recipe = replace(recipe, strategy=sid)
+        om = replace(base, recipe=recipe, model=model)
+        plans.append(Plan(len(plans) + 1, recipe, sid, om, s, 1))
+        say(
+            f"{task.name}: plan {len(plans)}: {s.status}, makespan {s.makespan}, bound {s.lower_bound}"
+        )
+        # The next plan comes from another strategy: exclude every image of this recipe.
+        variable = [b for b, hs in base.candidates if len(hs) > 1]
+        images = {tuple(sorted(act(sigma, hosts).items())) for sigma in group}
+        for image in sorted(images):
+            img = dict(image)
+            cuts.append(
+                Forbidden(
+                    tuple(Guard.pick(f"host:{b}", img[b]) for b in variable),
+                    f"strategy {sid} found",
+                )
+            )
+    spread = None
+    note = ""
+    if sample:
+        rng = random.Random(seed)
+        makespans = []
+        for i in range(sample):
+            hosts = {
+                b: rng.choice(sorted({c.component for c in design.joined(b)}))
+                for b, _t in design.brackets
+            }
+            r = build_recipe(design, hosts)
+            if rules or task.parts_mode == "manual":
+                ok, _core = check_recipe(task, design, rules, hosts)
+                if not ok:
+                    continue
+            _om, s2 = schedule_one(task, design, scene, r, time_limit, workers, seed)
+            solved += 1
+            if s2.status.has_solution:
+                makespans.append(s2.makespan)
+            say(f"{task.name}: random recipe {i + 1}/{sample}: {s2.status}, makespan {s2.makespan}")
+        if makespans:
+            spread = (min(makespans), max(makespans))
+            note = f"over {len(makespans)} random recipes, each scheduled on its own"
+    count = (
+        first.count
+        if first.count is not None
+        else (count_without_rules(design) if not rules else None)
+    )
+    reason = "" if plans else "no schedule within the time limit, or every recipe is infeasible"
+    return Ranking(
+        task.name,
+        "choose",
+        tuple(plans),
+        count,
+        first.distinct,
+        solved,
+        spread,
+        note,
+        cut_count,
+        reason,
+    )
+
+
+def sequential_time(schedule: Schedule) -> float:
+    """The seed's lead time: every operation one after another."""
+    return math.fsum(op.end - op.start for op in schedule.operations)
