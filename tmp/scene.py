@@ -105,7 +105,9 @@ def load_scene(path: str | Path = DEFAULT_SCENE) -> Scene:
                 p, where + ".kind", f"expected one of {', '.join(AGENT_KINDS)}, found {ak!r}"
             )
         if an in AGENT_KINDS:
-            raise SceneFileError(p, where + ".name", f"{an!r} is an agent kind; give the agent its own name")
+            raise SceneFileError(
+                p, where + ".name", f"{an!r} is an agent kind; give the agent its own name"
+            )
         if any(x.name == an for x in agents):
             raise SceneFileError(p, where + ".name", f"duplicate agent {an!r}")
         agents.append(Agent(an, ak))

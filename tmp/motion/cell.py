@@ -66,8 +66,12 @@ class Block:
         return np.array(self.world_from_block)
 
 
-def block(name: str, size: Sequence[float], world_from_block: Transform,
-          color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0)) -> Block:
+def block(
+    name: str,
+    size: Sequence[float],
+    world_from_block: Transform,
+    color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0),
+) -> Block:
     """A :class:`Block` from a numpy pose."""
     rows = tuple(tuple(float(v) for v in row) for row in np.asarray(world_from_block))
     return Block(name, (float(size[0]), float(size[1]), float(size[2])), rows, color)
@@ -154,7 +158,8 @@ class BracketBay:
         """``world_from_place`` of each place, on the surface, centred on the row."""
         start = -(self.count - 1) * self.pitch / 2
         return tuple(
-            np.asarray(world_from_frame) @ translation(self.offset[0] + start + i * self.pitch, self.offset[1], 0.0)
+            np.asarray(world_from_frame)
+            @ translation(self.offset[0] + start + i * self.pitch, self.offset[1], 0.0)
             for i in range(self.count)
         )
 
@@ -234,7 +239,9 @@ class Workcell:
         """Storage, each build spot, the object area (the zones of DESIGN.md)."""
         st = self.storage
         height = 0.6  # storage zone: from the table top to 0.6 m above it
-        storage = Zone("storage", _zone_pose(st.area.matrix, height), (st.size[0], st.size[1], height))
+        storage = Zone(
+            "storage", _zone_pose(st.area.matrix, height), (st.size[0], st.size[1], height)
+        )
         out = [storage]
         fz = self.spot_fixture.zone
         for s in self.build_spots:
@@ -256,18 +263,34 @@ class Workcell:
 
     def tcp_speed_cap(self, point_world: Sequence[float]) -> float | None:
         """The tool speed cap (m/s) at a point: inside the collaborative region, else None."""
-        return self.collaborative_tcp_speed if self.collaborative_region.contains(point_world) else None
+        return (
+            self.collaborative_tcp_speed
+            if self.collaborative_region.contains(point_world)
+            else None
+        )
 
     def fixtures(self) -> tuple[Block, ...]:
         """The static boxes of the cell: tables, build-spot cradles, the object pedestal."""
         out = [t.block for t in self.tables]
         cx, cy, cz = self.spot_fixture.cradle
         for s in self.build_spots:
-            out.append(block(f"{s.name}_cradle", (cx, cy, cz), s.pose.matrix @ translation(0, 0, cz / 2),
-                             (0.35, 0.35, 0.40, 1.0)))
+            out.append(
+                block(
+                    f"{s.name}_cradle",
+                    (cx, cy, cz),
+                    s.pose.matrix @ translation(0, 0, cz / 2),
+                    (0.35, 0.35, 0.40, 1.0),
+                )
+            )
         px, py, pz = self.object_area.pedestal
-        out.append(block("object_pedestal", (px, py, pz), self.object_area.pose.matrix @ translation(0, 0, pz / 2),
-                         (0.30, 0.30, 0.35, 1.0)))
+        out.append(
+            block(
+                "object_pedestal",
+                (px, py, pz),
+                self.object_area.pose.matrix @ translation(0, 0, pz / 2),
+                (0.30, 0.30, 0.35, 1.0),
+            )
+        )
         return tuple(out)
 
 
@@ -298,8 +321,14 @@ class _Reader:
             return default
         return doc[key]
 
-    def number(self, value: Any, field: str, *, positive: bool = False, nonneg: bool = False) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+    def number(
+        self, value: Any, field: str, *, positive: bool = False, nonneg: bool = False
+    ) -> float:
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not math.isfinite(value)
+        ):
             raise self.fail(field, f"expected a number, found {value!r}")
         if positive and value <= 0:
             raise self.fail(field, f"expected a positive number, found {value!r}")
@@ -324,7 +353,9 @@ class _Reader:
         doc = self.mapping(value, field)
         unknown = set(doc) - {"xyz", "rpy"}
         if unknown:
-            raise self.fail(f"{field}.{sorted(unknown)[0]}", "unknown field (a pose has xyz and rpy)")
+            raise self.fail(
+                f"{field}.{sorted(unknown)[0]}", "unknown field (a pose has xyz and rpy)"
+            )
         xyz = self.vec3(self.get(doc, "xyz", field), f"{field}.xyz")
         roll, pitch, yaw = self.vec3(doc.get("rpy", [0, 0, 0]), f"{field}.rpy")
         return Pose(xyz, (roll * self.angle, pitch * self.angle, yaw * self.angle))
@@ -346,15 +377,18 @@ def load_workcell(scene: Scene | str | Path | None = None) -> Workcell:
     return workcell_from_document(scene.raw, scene.path, scene.collaborative_tcp_speed)
 
 
-def workcell_from_document(doc: Mapping[str, Any], path: str = "<scene>",
-                           collaborative_tcp_speed: float | None = None) -> Workcell:
+def workcell_from_document(
+    doc: Mapping[str, Any], path: str = "<scene>", collaborative_tcp_speed: float | None = None
+) -> Workcell:
     """A :class:`Workcell` from a parsed scene document (see :func:`load_workcell`)."""
     r = _Reader(path)
     top = r.mapping(doc, "")
     w = r.mapping(r.get(top, "workcell", ""), "workcell")
     units = r.mapping(w.get("units", {"length": "m", "angle": "deg"}), "workcell.units")
     if units.get("length", "m") != "m":
-        raise r.fail("workcell.units.length", f"only metres are supported, found {units.get('length')!r}")
+        raise r.fail(
+            "workcell.units.length", f"only metres are supported, found {units.get('length')!r}"
+        )
     if units.get("angle", "deg") not in ("deg", "rad"):
         raise r.fail("workcell.units.angle", f"expected deg or rad, found {units.get('angle')!r}")
     r = _Reader(path, units.get("angle", "deg"))
@@ -365,11 +399,16 @@ def workcell_from_document(doc: Mapping[str, Any], path: str = "<scene>",
     fixture = _spot_fixture(r, r.mapping(r.get(w, "build_spot", "workcell"), "workcell.build_spot"))
     spots = _spots(r, top)
     area = _object_area(r, r.mapping(r.get(w, "object_area", "workcell"), "workcell.object_area"))
-    region = _collaborative(r, r.mapping(r.get(w, "collaborative_region", "workcell"),
-                                         "workcell.collaborative_region"), tables)
+    region = _collaborative(
+        r,
+        r.mapping(r.get(w, "collaborative_region", "workcell"), "workcell.collaborative_region"),
+        tables,
+    )
     speed = collaborative_tcp_speed
     if speed is None:
-        speed = r.number(top.get("collaborative_tcp_speed", 0.25), "collaborative_tcp_speed", positive=True)
+        speed = r.number(
+            top.get("collaborative_tcp_speed", 0.25), "collaborative_tcp_speed", positive=True
+        )
     return Workcell(robot, tables, storage, fixture, spots, area, region, float(speed), path)
 
 
@@ -394,7 +433,11 @@ def _robot(r: _Reader, d: Mapping[str, Any]) -> RobotConfig:
             values = (r.number(value, f"{f}.limits.{key}", positive=True),) * 6
         return tuple(v * r.angle for v in values)
 
-    position, velocity, acceleration = per_joint("position"), per_joint("velocity"), per_joint("acceleration")
+    position, velocity, acceleration = (
+        per_joint("position"),
+        per_joint("velocity"),
+        per_joint("acceleration"),
+    )
     limits = JointLimits(tuple(-v for v in position), position, velocity, acceleration, JOINT_NAMES)
     if not limits.within(neutral):
         raise r.fail(f"{f}.neutral", "outside the position limits")
@@ -428,15 +471,22 @@ def _storage(r: _Reader, d: Mapping[str, Any], tables: Sequence[str]) -> Storage
     size = r.vec2(r.get(area_doc, "size", f"{f}.area"), f"{f}.area.size", positive=True)
     order = d.get("order", list(SECTION_ORDER))
     if not isinstance(order, list) or sorted(order) != sorted(SECTION_ORDER):
-        raise r.fail(f"{f}.order", f"expected each of {', '.join(SECTION_ORDER)} once, found {order!r}")
+        raise r.fail(
+            f"{f}.order", f"expected each of {', '.join(SECTION_ORDER)} once, found {order!r}"
+        )
     gap = r.number(d.get("gap", 0.02), f"{f}.gap", nonneg=True)
 
     def section(key: str, fields: Sequence[str]) -> dict[str, float]:
         doc = r.mapping(r.get(d, key, f), f"{f}.{key}")
-        return {k: r.number(r.get(doc, k, f"{f}.{key}"), f"{f}.{key}.{k}", positive=True) for k in fields}
+        return {
+            k: r.number(r.get(doc, k, f"{f}.{key}"), f"{f}.{key}.{k}", positive=True)
+            for k in fields
+        }
 
     dowels = DowelRack(**section("dowel_rack", ("pitch", "rib_height", "rib_width", "rib_spacing")))
-    panels = PanelRack(**section("panel_rack", ("pitch", "column_gap", "base_height", "slot_depth")))
+    panels = PanelRack(
+        **section("panel_rack", ("pitch", "column_gap", "base_height", "slot_depth"))
+    )
     trays = BracketTray(**section("bracket_tray", ("pitch", "height")))
     return StorageConfig(str(table), area, size, tuple(order), gap, dowels, panels, trays)
 
@@ -465,8 +515,12 @@ def _spots(r: _Reader, top: Mapping[str, Any]) -> tuple[BuildSpotPlace, ...]:
     out = []
     for i, s in enumerate(spots):
         d = r.mapping(s, f"build_spots[{i}]")
-        out.append(BuildSpotPlace(str(r.get(d, "name", f"build_spots[{i}]")),
-                                  r.pose(r.get(d, "pose", f"build_spots[{i}]"), f"build_spots[{i}].pose")))
+        out.append(
+            BuildSpotPlace(
+                str(r.get(d, "name", f"build_spots[{i}]")),
+                r.pose(r.get(d, "pose", f"build_spots[{i}]"), f"build_spots[{i}].pose"),
+            )
+        )
     return tuple(out)
 
 

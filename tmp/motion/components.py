@@ -80,7 +80,9 @@ class ComponentSpec:
     def __post_init__(self) -> None:
         if self.shape not in SHAPES:
             raise ComponentError(f"component {self.kind!r}: unknown shape {self.shape!r}")
-        if len(self.size) != 3 or any(not (isinstance(v, int | float) and v > 0) for v in self.size):
+        if len(self.size) != 3 or any(
+            not (isinstance(v, int | float) and v > 0) for v in self.size
+        ):
             raise ComponentError(f"component {self.kind!r}: size must be three positive lengths")
         names = [p.name for p in self.attach_points]
         if len(set(names)) != len(names):
@@ -102,7 +104,9 @@ class ComponentSpec:
             if p.name == name:
                 return p
         known = ", ".join(p.name for p in self.attach_points) or "none"
-        raise ComponentError(f"component {self.kind!r} has no attach point {name!r} (it has {known})")
+        raise ComponentError(
+            f"component {self.kind!r} has no attach point {name!r} (it has {known})"
+        )
 
 
 @dataclass(frozen=True)
@@ -131,7 +135,8 @@ def panel(kind: str, size: Sequence[float]) -> ComponentSpec:
     d = 1.0 / math.sqrt(2.0)
     corners = (("ne", 1, 1), ("nw", -1, 1), ("sw", -1, -1), ("se", 1, -1))
     points = tuple(
-        AttachPoint(f"corner_{n}", (sx * x / 2, sy * y / 2, 0.0), (sx * d, sy * d, 0.0)) for n, sx, sy in corners
+        AttachPoint(f"corner_{n}", (sx * x / 2, sy * y / 2, 0.0), (sx * d, sy * d, 0.0))
+        for n, sx, sy in corners
     )
     return ComponentSpec(kind, "panel", (x, y, t), points)
 
@@ -144,7 +149,9 @@ def bracket(kind: str, bbox: Sequence[float], socket: SocketSite | None = None) 
     return ComponentSpec(kind, "bracket", (size[0], size[1], size[2]), (), socket)
 
 
-def _site(stl_bbox_mm: tuple[float, float, float], stl_axis_xz_mm: tuple[float, float], up: int) -> SocketSite:
+def _site(
+    stl_bbox_mm: tuple[float, float, float], stl_axis_xz_mm: tuple[float, float], up: int
+) -> SocketSite:
     # The STL gives the axis at (x, z) from the box's minimum corner; ours is from the
     # box's centre, with our y = the STL's -z.
     x, _, z = stl_bbox_mm
@@ -206,7 +213,9 @@ def component_from_plain(kind: str, shape: str, dims: Mapping[str, Any]) -> Comp
     def number(key: str) -> float:
         value = dims.get(key)
         if isinstance(value, bool) or not isinstance(value, int | float) or value <= 0:
-            raise ComponentError(f"component {kind!r}: {key} must be a positive number, got {value!r}")
+            raise ComponentError(
+                f"component {kind!r}: {key} must be a positive number, got {value!r}"
+            )
         return float(value)
 
     def triple(*keys: str) -> tuple[float, float, float]:
@@ -214,8 +223,12 @@ def component_from_plain(kind: str, shape: str, dims: Mapping[str, Any]) -> Comp
             if key in dims:
                 value = dims[key]
                 ok = isinstance(value, list | tuple) and len(value) == 3
-                if not ok or any(isinstance(v, bool) or not isinstance(v, int | float) or v <= 0 for v in value):
-                    raise ComponentError(f"component {kind!r}: {key} must be three positive numbers")
+                if not ok or any(
+                    isinstance(v, bool) or not isinstance(v, int | float) or v <= 0 for v in value
+                ):
+                    raise ComponentError(
+                        f"component {kind!r}: {key} must be three positive numbers"
+                    )
                 return (float(value[0]), float(value[1]), float(value[2]))
         raise ComponentError(f"component {kind!r}: missing {' or '.join(keys)}")
 
@@ -226,17 +239,23 @@ def component_from_plain(kind: str, shape: str, dims: Mapping[str, Any]) -> Comp
     elif shape == "bracket":
         spec = bracket(kind, triple("bbox", "size"))
     else:
-        raise ComponentError(f"component {kind!r}: unknown shape {shape!r} (expected one of {', '.join(SHAPES)})")
+        raise ComponentError(
+            f"component {kind!r}: unknown shape {shape!r} (expected one of {', '.join(SHAPES)})"
+        )
     if "attach_points" in dims:
         points = {p.name: p for p in spec.attach_points}
         entries = dims["attach_points"]
         if not isinstance(entries, Mapping):
-            raise ComponentError(f"component {kind!r}: attach_points must map names to position and insertion")
+            raise ComponentError(
+                f"component {kind!r}: attach_points must map names to position and insertion"
+            )
         for name, entry in entries.items():
             direction = [float(v) for v in entry["insertion"]]
             norm = math.sqrt(sum(v * v for v in direction))
             if norm == 0.0:
-                raise ComponentError(f"component {kind!r}: attach point {name!r} has a zero insertion")
+                raise ComponentError(
+                    f"component {kind!r}: attach point {name!r} has a zero insertion"
+                )
             x, y, z = (float(v) for v in entry["position"])
             dx, dy, dz = (v / norm for v in direction)
             points[str(name)] = AttachPoint(str(name), (x, y, z), (dx, dy, dz))

@@ -78,8 +78,14 @@ def grasps(spec: ComponentSpec, gripper: GripperModel = RG2) -> tuple[Grasp, ...
             for psi in DOWEL_SIDE_ANGLES:
                 a = math.radians(psi)
                 z = (-math.cos(a), -math.sin(a), 0.0)
-                out.append(_grasp(f"side_{psi}_{round(h * 1000)}",
-                                  frame_from_axes((0.0, 0.0, h), (0, 0, 1), z), width, gripper))
+                out.append(
+                    _grasp(
+                        f"side_{psi}_{round(h * 1000)}",
+                        frame_from_axes((0.0, 0.0, h), (0, 0, 1), z),
+                        width,
+                        gripper,
+                    )
+                )
         for end, sign in (("top", 1.0), ("bottom", -1.0)):
             for roll in ROLLS:
                 r = math.radians(roll)
@@ -92,8 +98,11 @@ def grasps(spec: ComponentSpec, gripper: GripperModel = RG2) -> tuple[Grasp, ...
         for label, (nx, ny), edge_length in edges:
             for u in (0.0, -edge_length / 4, edge_length / 4):
                 along = (-ny, nx, 0.0)
-                origin = (nx * (x / 2 - PANEL_EDGE_DEPTH) + along[0] * u,
-                          ny * (y / 2 - PANEL_EDGE_DEPTH) + along[1] * u, 0.0)
+                origin = (
+                    nx * (x / 2 - PANEL_EDGE_DEPTH) + along[0] * u,
+                    ny * (y / 2 - PANEL_EDGE_DEPTH) + along[1] * u,
+                    0.0,
+                )
                 pose = frame_from_axes(origin, along, (-nx, -ny, 0.0))
                 out.append(_grasp(f"edge_{label}_{round(u * 1000)}", pose, t, gripper))
     else:
@@ -126,7 +135,9 @@ def approach(world_from_tool: Transform, distance: float) -> Transform:
     return world_from_tool @ translation(0.0, 0.0, -distance)
 
 
-def backed_off(world_from_component: Transform, direction_world: np.ndarray, distance: float) -> Transform:
+def backed_off(
+    world_from_component: Transform, direction_world: np.ndarray, distance: float
+) -> Transform:
     """The component moved ``distance`` against a world direction."""
     d = np.asarray(direction_world, dtype=float)
     out = np.array(world_from_component, dtype=float)
@@ -134,18 +145,23 @@ def backed_off(world_from_component: Transform, direction_world: np.ndarray, dis
     return out
 
 
-def pre_insertion(world_from_component: Transform, spec: ComponentSpec, attach: str,
-                  distance: float = 0.03) -> Transform:
+def pre_insertion(
+    world_from_component: Transform, spec: ComponentSpec, attach: str, distance: float = 0.03
+) -> Transform:
     """Where the component waits before seating ``attach``: backed off along its insertion."""
     point = spec.attach_point(attach)
     direction = np.asarray(world_from_component)[:3, :3] @ np.asarray(point.insertion)
     return backed_off(world_from_component, direction, distance)
 
 
-def pre_insertion_poses(world_from_component: Transform, spec: ComponentSpec,
-                        distance: float = 0.03) -> Mapping[str, Transform]:
+def pre_insertion_poses(
+    world_from_component: Transform, spec: ComponentSpec, distance: float = 0.03
+) -> Mapping[str, Transform]:
     """``pre_insertion`` for every attach point of the component."""
-    return {p.name: pre_insertion(world_from_component, spec, p.name, distance) for p in spec.attach_points}
+    return {
+        p.name: pre_insertion(world_from_component, spec, p.name, distance)
+        for p in spec.attach_points
+    }
 
 
 def world_from_tool(world_from_component: Transform, grasp: Grasp) -> Transform:

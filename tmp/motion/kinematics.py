@@ -121,7 +121,9 @@ class JointLimits:
 
     def within(self, q: Sequence[float], tol: float = 1e-9) -> bool:
         """Whether a configuration respects the position limits."""
-        return all(lo - tol <= v <= hi + tol for v, lo, hi in zip(q, self.lower, self.upper, strict=True))
+        return all(
+            lo - tol <= v <= hi + tol for v, lo, hi in zip(q, self.lower, self.upper, strict=True)
+        )
 
 
 # UR5e User Manual: +-360 deg and 180 deg/s on every joint. UR publishes no acceleration
@@ -244,7 +246,9 @@ def analytic_ik(base_from_flange: Transform, dh: DHTable = UR5E_DH) -> tuple[np.
     return np.asarray(solutions), ""
 
 
-def nearest_equivalent(q: Sequence[float], seed: Sequence[float], limits: JointLimits) -> tuple[float, ...] | None:
+def nearest_equivalent(
+    q: Sequence[float], seed: Sequence[float], limits: JointLimits
+) -> tuple[float, ...] | None:
     """The configuration equal to ``q`` modulo 2 pi per joint, nearest ``seed``, within limits.
 
     Returns None when some joint has no equivalent angle inside its limits.
@@ -289,7 +293,9 @@ def ik_candidates(
             continue
         dp, da = pose_error(fk(q, dh), base_from_flange)
         if dp > POSITION_TOLERANCE or da > ANGLE_TOLERANCE:
-            rejected.append(f"solution {np.round(q, 3).tolist()} has residual {dp:.2e} m, {da:.2e} rad")
+            rejected.append(
+                f"solution {np.round(q, 3).tolist()} has residual {dp:.2e} m, {da:.2e} rad"
+            )
             continue
         if any(max(abs(u - v) for u, v in zip(q, other, strict=True)) < 1e-9 for other in accepted):
             continue
@@ -312,5 +318,11 @@ def solve_ik(
             why = f"no solution inside the joint limits ({len(rejected)} rejected)"
         return IKResult(False, None, why, tried=len(rejected), rejected=tuple(rejected))
     q = candidates[0]
-    return IKResult(True, q, "", pose_error(fk(q, dh), base_from_flange), len(candidates) + len(rejected),
-                    tuple(rejected))
+    return IKResult(
+        True,
+        q,
+        "",
+        pose_error(fk(q, dh), base_from_flange),
+        len(candidates) + len(rejected),
+        tuple(rejected),
+    )

@@ -37,18 +37,26 @@ def panel_flat(world_from_surface: Transform, spec: ComponentSpec, lift: float =
     return np.asarray(world_from_surface) @ translation(0.0, 0.0, lift + spec.size[2] / 2)
 
 
-def panel_standing(world_from_surface: Transform, spec: ComponentSpec, bottom: float = 0.0) -> Transform:
+def panel_standing(
+    world_from_surface: Transform, spec: ComponentSpec, bottom: float = 0.0
+) -> Transform:
     """A panel standing on its long edge (x along the surface's x, +y up, normal along -y)."""
-    local = frame_from_axes((0.0, 0.0, bottom + spec.size[1] / 2), (1.0, 0.0, 0.0), (0.0, -1.0, 0.0))
+    local = frame_from_axes(
+        (0.0, 0.0, bottom + spec.size[1] / 2), (1.0, 0.0, 0.0), (0.0, -1.0, 0.0)
+    )
     return np.asarray(world_from_surface) @ local
 
 
-def bracket_resting(world_from_surface: Transform, spec: ComponentSpec, lift: float = 0.0) -> Transform:
+def bracket_resting(
+    world_from_surface: Transform, spec: ComponentSpec, lift: float = 0.0
+) -> Transform:
     """A bracket at rest, upper mouth up: its z axis is ``socket.up`` times the surface's z."""
     site = spec.socket
     if site is None:
         raise ComponentError(f"component {spec.kind!r} is not a bracket")
-    local = frame_from_axes((0.0, 0.0, lift + spec.size[2] / 2), (1.0, 0.0, 0.0), (0.0, 0.0, float(site.up)))
+    local = frame_from_axes(
+        (0.0, 0.0, lift + spec.size[2] / 2), (1.0, 0.0, 0.0), (0.0, 0.0, float(site.up))
+    )
     return np.asarray(world_from_surface) @ local
 
 
@@ -62,7 +70,9 @@ def world_from_spot_component(cell: Workcell, spot: str, spec: ComponentSpec) ->
     raise ComponentError(f"component {spec.kind!r}: a bracket goes to a bracket bay, not a cradle")
 
 
-def bracket_bay_poses(world_from_frame: Transform, bay: BracketBay, spec: ComponentSpec) -> tuple[Transform, ...]:
+def bracket_bay_poses(
+    world_from_frame: Transform, bay: BracketBay, spec: ComponentSpec
+) -> tuple[Transform, ...]:
     """A bracket's resting pose at each place of a bay."""
     return tuple(bracket_resting(f, spec) for f in bay.frames(world_from_frame))
 

@@ -63,7 +63,9 @@ SPOT_COLOR = (0.35, 0.75, 0.40, 1.0)
 HUMAN_COLOR = (0.85, 0.45, 0.40, 1.0)
 
 
-def decorate(sim: Simulation, cell: Workcell, human: tuple[float, float] | None = (1.15, 0.0)) -> None:
+def decorate(
+    sim: Simulation, cell: Workcell, human: tuple[float, float] | None = (1.15, 0.0)
+) -> None:
     """Visual-only marks for a picture: each zone's footprint, and a stand-in for the human.
 
     The marks have no collision shape, so they change no query.
@@ -73,12 +75,21 @@ def decorate(sim: Simulation, cell: Workcell, human: tuple[float, float] | None 
         color = ZONE_COLORS.get(zone.name, SPOT_COLOR)
         sx, sy = zone.size[0], zone.size[1]
         w = 0.008
-        for k, (dx, dy, lx, ly) in enumerate(((0, sy / 2, sx, w), (0, -sy / 2, sx, w),
-                                               (sx / 2, 0, w, sy), (-sx / 2, 0, w, sy))):
-            sim.add_marker(f"zone:{zone.name}:{k}", "box", (lx, ly, 0.0015), floor @ translation(dx, dy, 0.0), color)
+        for k, (dx, dy, lx, ly) in enumerate(
+            ((0, sy / 2, sx, w), (0, -sy / 2, sx, w), (sx / 2, 0, w, sy), (-sx / 2, 0, w, sy))
+        ):
+            sim.add_marker(
+                f"zone:{zone.name}:{k}",
+                "box",
+                (lx, ly, 0.0015),
+                floor @ translation(dx, dy, 0.0),
+                color,
+            )
     if human is not None:
         x, y = human
-        sim.add_marker("human:body", "cylinder", (0.17, 1.05), translation(x, y, 0.525 + 0.2), HUMAN_COLOR)
+        sim.add_marker(
+            "human:body", "cylinder", (0.17, 1.05), translation(x, y, 0.525 + 0.2), HUMAN_COLOR
+        )
         sim.add_marker("human:head", "sphere", (0.11,), translation(x, y, 1.40), HUMAN_COLOR)
 
 
@@ -86,11 +97,19 @@ def render(sim: Simulation, camera: Camera) -> np.ndarray:
     """An RGB image (height x width x 3, uint8) of the simulation."""
     c = sim.client
     view = pb.computeViewMatrix(camera.eye, camera.target, camera.up, physicsClientId=c)
-    projection = pb.computeProjectionMatrixFOV(camera.fov, camera.width / camera.height, camera.near,
-                                               camera.far, physicsClientId=c)
-    _, _, rgba, _, _ = pb.getCameraImage(camera.width, camera.height, viewMatrix=view,
-                                         projectionMatrix=projection, lightDirection=[1.0, 0.6, 2.0],
-                                         shadow=1, renderer=pb.ER_TINY_RENDERER, physicsClientId=c)
+    projection = pb.computeProjectionMatrixFOV(
+        camera.fov, camera.width / camera.height, camera.near, camera.far, physicsClientId=c
+    )
+    _, _, rgba, _, _ = pb.getCameraImage(
+        camera.width,
+        camera.height,
+        viewMatrix=view,
+        projectionMatrix=projection,
+        lightDirection=[1.0, 0.6, 2.0],
+        shadow=1,
+        renderer=pb.ER_TINY_RENDERER,
+        physicsClientId=c,
+    )
     pixels = np.reshape(np.asarray(rgba, dtype=np.uint8), (camera.height, camera.width, 4))
     return pixels[:, :, :3].copy()
 
@@ -110,16 +129,25 @@ def render_png(sim: Simulation, path: str | Path, camera: Camera = CELL_CAMERA) 
 def main(argv: Sequence[str] | None = None) -> int:
     """Render the default cell with a bill of materials in storage."""
     parser = argparse.ArgumentParser(prog="python -m tmp.motion.render", description=main.__doc__)
-    parser.add_argument("--bill", nargs="+", default=list(TABLE_BILL), metavar="KIND=COUNT",
-                        help=f"model-set kinds ({', '.join(MODEL_SET)}); default: the table's bill")
+    parser.add_argument(
+        "--bill",
+        nargs="+",
+        default=list(TABLE_BILL),
+        metavar="KIND=COUNT",
+        help=f"model-set kinds ({', '.join(MODEL_SET)}); default: the table's bill",
+    )
     parser.add_argument("--scene", default=None, help="scene file (default: scenes/default.yaml)")
-    parser.add_argument("--out", default=str(DEFAULT_PICTURE), help="PNG to write (default: %(default)s)")
+    parser.add_argument(
+        "--out", default=str(DEFAULT_PICTURE), help="PNG to write (default: %(default)s)"
+    )
     args = parser.parse_args(argv)
     bill = []
     for item in args.bill:
         kind, _, count = item.partition("=")
         if kind not in MODEL_SET or not count.isdigit():
-            parser.error(f"bad bill item {item!r}: expected KIND=COUNT with KIND one of {', '.join(MODEL_SET)}")
+            parser.error(
+                f"bad bill item {item!r}: expected KIND=COUNT with KIND one of {', '.join(MODEL_SET)}"
+            )
         bill.append((MODEL_SET[kind], int(count)))
     cell = load_workcell(args.scene)
     layout = layout_storage(parts_from_bill(bill), cell.storage)

@@ -94,8 +94,15 @@ class Simulation:
         The URDF to load (default: the generated ``scenes/ur5e/ur5e_gripper.urdf``).
     """
 
-    def __init__(self, cell: Workcell | None = None, *, gui: bool = False, urdf: str | Path | None = None,
-                 gripper: GripperModel = RG2, limits: JointLimits | None = None) -> None:
+    def __init__(
+        self,
+        cell: Workcell | None = None,
+        *,
+        gui: bool = False,
+        urdf: str | Path | None = None,
+        gripper: GripperModel = RG2,
+        limits: JointLimits | None = None,
+    ) -> None:
         self.cell = cell
         self.gui = gui
         self.urdf = Path(urdf) if urdf else (cell.robot.urdf if cell else URDF_PATH)
@@ -149,22 +156,35 @@ class Simulation:
     @property
     def connected(self) -> bool:
         """Whether this simulation's pybullet client (the last one it opened) is connected."""
-        return self._last_client is not None and bool(pb.isConnected(physicsClientId=self._last_client))
+        return self._last_client is not None and bool(
+            pb.isConnected(physicsClientId=self._last_client)
+        )
 
     @property
     def client(self) -> int:
         """The pybullet client id; only inside the ``with`` block."""
         if self._client is None:
-            raise SimulationClosedError("the simulation is not open: use it inside `with Simulation(...)`")
+            raise SimulationClosedError(
+                "the simulation is not open: use it inside `with Simulation(...)`"
+            )
         return self._client
 
     def _load_robot(self) -> None:
         c = self.client
         pos = self.world_from_base[:3, 3]
-        flags = pb.URDF_USE_IMPLICIT_CYLINDER | pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
-        self.robot = pb.loadURDF(str(self.urdf), basePosition=pos.tolist(),
-                                 baseOrientation=quaternion_xyzw(self.world_from_base),
-                                 useFixedBase=True, flags=flags, physicsClientId=c)
+        flags = (
+            pb.URDF_USE_IMPLICIT_CYLINDER
+            | pb.URDF_USE_SELF_COLLISION
+            | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
+        )
+        self.robot = pb.loadURDF(
+            str(self.urdf),
+            basePosition=pos.tolist(),
+            baseOrientation=quaternion_xyzw(self.world_from_base),
+            useFixedBase=True,
+            flags=flags,
+            physicsClientId=c,
+        )
         self.names[self.robot] = "robot"
         self.link_names = {-1: "base_link"}
         arm, fingers = [], []
@@ -189,7 +209,9 @@ class Simulation:
         self.set_q(self.neutral)
         self.set_opening(self.gripper.stroke)
 
-    def _self_collision_pairs(self, parent: Mapping[int, int], fixed: Mapping[int, bool]) -> tuple[tuple[int, int], ...]:
+    def _self_collision_pairs(
+        self, parent: Mapping[int, int], fixed: Mapping[int, bool]
+    ) -> tuple[tuple[int, int], ...]:
         """Link pairs to check: not one rigid piece, not joined by one joint, not the fingers."""
         c = self.client
 
@@ -224,8 +246,11 @@ class Simulation:
         assert self.cell is not None
         x, y, z = self.world_from_base[:3, 3]
         for t in self.cell.tables:
-            if abs(x - t.center[0]) <= t.size[0] / 2 and abs(y - t.center[1]) <= t.size[1] / 2 \
-                    and abs(z - t.height) < 1e-3:
+            if (
+                abs(x - t.center[0]) <= t.size[0] / 2
+                and abs(y - t.center[1]) <= t.size[1] / 2
+                and abs(z - t.height) < 1e-3
+            ):
                 return t.name
         return None
 
@@ -243,45 +268,82 @@ class Simulation:
             raise UnknownBodyError(f"a body called {name!r} is already in the simulation")
         c = self.client
         m = np.asarray(world_from_body, dtype=float)
-        body = pb.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=collision, baseVisualShapeIndex=visual,
-                                  basePosition=m[:3, 3].tolist(), baseOrientation=quaternion_xyzw(m),
-                                  physicsClientId=c)
+        body = pb.createMultiBody(
+            baseMass=0.0,
+            baseCollisionShapeIndex=collision,
+            baseVisualShapeIndex=visual,
+            basePosition=m[:3, 3].tolist(),
+            baseOrientation=quaternion_xyzw(m),
+            physicsClientId=c,
+        )
         self.bodies[name] = body
         self.names[body] = name
         return body
 
-    def add_box(self, name: str, size: Sequence[float], world_from_box: Transform,
-                color: Sequence[float] = (0.6, 0.6, 0.6, 1.0)) -> int:
+    def add_box(
+        self,
+        name: str,
+        size: Sequence[float],
+        world_from_box: Transform,
+        color: Sequence[float] = (0.6, 0.6, 0.6, 1.0),
+    ) -> int:
         """A static box (centre pose) called ``name``; returns the body id."""
         c = self.client
         half = [float(v) / 2 for v in size]
         col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
-        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=list(color), physicsClientId=c)
+        vis = pb.createVisualShape(
+            pb.GEOM_BOX, halfExtents=half, rgbaColor=list(color), physicsClientId=c
+        )
         return self._add(name, col, vis, world_from_box)
 
-    def add_cylinder(self, name: str, radius: float, length: float, world_from_cylinder: Transform,
-                     color: Sequence[float] = (0.6, 0.6, 0.6, 1.0)) -> int:
+    def add_cylinder(
+        self,
+        name: str,
+        radius: float,
+        length: float,
+        world_from_cylinder: Transform,
+        color: Sequence[float] = (0.6, 0.6, 0.6, 1.0),
+    ) -> int:
         """A static cylinder along its z axis, centred; returns the body id."""
         c = self.client
-        col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=radius, height=length, physicsClientId=c)
-        vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=radius, length=length, rgbaColor=list(color),
-                                   physicsClientId=c)
+        col = pb.createCollisionShape(
+            pb.GEOM_CYLINDER, radius=radius, height=length, physicsClientId=c
+        )
+        vis = pb.createVisualShape(
+            pb.GEOM_CYLINDER, radius=radius, length=length, rgbaColor=list(color), physicsClientId=c
+        )
         return self._add(name, col, vis, world_from_cylinder)
 
-    def add_marker(self, name: str, shape: str, size: Sequence[float], world_from_marker: Transform,
-                   color: Sequence[float]) -> int:
+    def add_marker(
+        self,
+        name: str,
+        shape: str,
+        size: Sequence[float],
+        world_from_marker: Transform,
+        color: Sequence[float],
+    ) -> int:
         """A visual-only body (no collision shape): a ``box`` (size x, y, z), a ``sphere``
         (radius) or a ``cylinder`` (radius, length); for pictures, never for checks."""
         c = self.client
         if shape == "box":
-            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[float(v) / 2 for v in size],
-                                       rgbaColor=list(color), physicsClientId=c)
+            vis = pb.createVisualShape(
+                pb.GEOM_BOX,
+                halfExtents=[float(v) / 2 for v in size],
+                rgbaColor=list(color),
+                physicsClientId=c,
+            )
         elif shape == "sphere":
-            vis = pb.createVisualShape(pb.GEOM_SPHERE, radius=float(size[0]), rgbaColor=list(color),
-                                       physicsClientId=c)
+            vis = pb.createVisualShape(
+                pb.GEOM_SPHERE, radius=float(size[0]), rgbaColor=list(color), physicsClientId=c
+            )
         elif shape == "cylinder":
-            vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=float(size[0]), length=float(size[1]),
-                                       rgbaColor=list(color), physicsClientId=c)
+            vis = pb.createVisualShape(
+                pb.GEOM_CYLINDER,
+                radius=float(size[0]),
+                length=float(size[1]),
+                rgbaColor=list(color),
+                physicsClientId=c,
+            )
         else:
             raise UnknownBodyError(f"unknown marker shape {shape!r} (box, sphere, cylinder)")
         return self._add(name, -1, vis, world_from_marker)
@@ -290,8 +352,13 @@ class Simulation:
         """A :class:`tmp.motion.cell.Block`."""
         return self.add_box(b.name, b.size, b.matrix, b.color)
 
-    def add_part(self, name: str, spec: ComponentSpec, world_from_component: Transform,
-                 color: Sequence[float] | None = None) -> int:
+    def add_part(
+        self,
+        name: str,
+        spec: ComponentSpec,
+        world_from_component: Transform,
+        color: Sequence[float] | None = None,
+    ) -> int:
         """A component as its primitive: a cylinder for a dowel, a box for the others."""
         rgba = color or PART_COLORS[spec.shape]
         if spec.shape == "dowel":
@@ -315,8 +382,9 @@ class Simulation:
     def set_pose(self, name: str, world_from_body: Transform) -> None:
         """Move a body."""
         m = np.asarray(world_from_body, dtype=float)
-        pb.resetBasePositionAndOrientation(self.body(name), m[:3, 3].tolist(), quaternion_xyzw(m),
-                                           physicsClientId=self.client)
+        pb.resetBasePositionAndOrientation(
+            self.body(name), m[:3, 3].tolist(), quaternion_xyzw(m), physicsClientId=self.client
+        )
 
     def pose(self, name: str) -> Transform:
         """``world_from_body`` of a body."""
@@ -341,7 +409,9 @@ class Simulation:
     def q(self) -> tuple[float, ...]:
         """The arm's configuration."""
         c = self.client
-        return tuple(float(pb.getJointState(self.robot, j, physicsClientId=c)[0]) for j in self.arm_joints)
+        return tuple(
+            float(pb.getJointState(self.robot, j, physicsClientId=c)[0]) for j in self.arm_joints
+        )
 
     def set_opening(self, width: float) -> None:
         """Open the fingers to ``width`` (m) between them, clipped to the stroke."""
@@ -352,15 +422,22 @@ class Simulation:
     def opening(self) -> float:
         """The distance between the fingers."""
         c = self.client
-        return sum(float(pb.getJointState(self.robot, j, physicsClientId=c)[0]) for j in self.finger_joints)
+        return sum(
+            float(pb.getJointState(self.robot, j, physicsClientId=c)[0]) for j in self.finger_joints
+        )
 
     @contextlib.contextmanager
     def saved(self) -> Iterator[Simulation]:
         """Restore the joints and every body's pose on the way out."""
         c = self.client
-        joints = [(j, pb.getJointState(self.robot, j, physicsClientId=c)[0])
-                  for j in (*self.arm_joints, *self.finger_joints)]
-        poses = {n: pb.getBasePositionAndOrientation(b, physicsClientId=c) for n, b in self.bodies.items()}
+        joints = [
+            (j, pb.getJointState(self.robot, j, physicsClientId=c)[0])
+            for j in (*self.arm_joints, *self.finger_joints)
+        ]
+        poses = {
+            n: pb.getBasePositionAndOrientation(b, physicsClientId=c)
+            for n, b in self.bodies.items()
+        }
         try:
             yield self
         finally:
@@ -379,8 +456,12 @@ class Simulation:
 
     def link_pose(self, link: str) -> Transform:
         """``world_from_link`` as pybullet computes it (a cross-check of the DH model)."""
-        state = pb.getLinkState(self.robot, self.link_of(link), computeForwardKinematics=True,
-                                physicsClientId=self.client)
+        state = pb.getLinkState(
+            self.robot,
+            self.link_of(link),
+            computeForwardKinematics=True,
+            physicsClientId=self.client,
+        )
         return from_position_quaternion(state[4], state[5])
 
     def base_from_flange(self, world_from_tool: Transform) -> Transform:
@@ -399,7 +480,9 @@ class Simulation:
         c = self.client
         out: list[Collision] = []
         for a, b in self.self_pairs:
-            pts = pb.getClosestPoints(self.robot, self.robot, 0.0, linkIndexA=a, linkIndexB=b, physicsClientId=c)
+            pts = pb.getClosestPoints(
+                self.robot, self.robot, 0.0, linkIndexA=a, linkIndexB=b, physicsClientId=c
+            )
             depth = min((p[8] for p in pts), default=math.inf)
             if depth < -tolerance:
                 out.append(Collision(self._label(self.robot, a), self._label(self.robot, b), depth))
@@ -407,8 +490,13 @@ class Simulation:
                     break
         return out
 
-    def environment_collisions(self, ignore: Iterable[str] = (), tolerance: float = TOLERANCE,
-                               clearance: float = 0.0, first: bool = False) -> list[Collision]:
+    def environment_collisions(
+        self,
+        ignore: Iterable[str] = (),
+        tolerance: float = TOLERANCE,
+        clearance: float = 0.0,
+        first: bool = False,
+    ) -> list[Collision]:
         """The arm's links against every body not in ``ignore``; the mount table spares the base."""
         c = self.client
         skip = set(ignore)
@@ -429,15 +517,22 @@ class Simulation:
                         return out
         return out
 
-    def collisions(self, ignore: Iterable[str] = (), tolerance: float = TOLERANCE, clearance: float = 0.0,
-                   first: bool = False) -> list[Collision]:
+    def collisions(
+        self,
+        ignore: Iterable[str] = (),
+        tolerance: float = TOLERANCE,
+        clearance: float = 0.0,
+        first: bool = False,
+    ) -> list[Collision]:
         """Self-collisions, then collisions with the world, at the current configuration."""
         found = self.self_collisions(tolerance, first)
         if found and first:
             return found
         return found + self.environment_collisions(ignore, tolerance, clearance, first)
 
-    def in_collision(self, q: Sequence[float], ignore: Iterable[str] = (), opening: float | None = None) -> bool:
+    def in_collision(
+        self, q: Sequence[float], ignore: Iterable[str] = (), opening: float | None = None
+    ) -> bool:
         """Whether the arm at ``q`` (fingers at ``opening``) hits itself or the world."""
         with self.saved():
             self.set_q(q)
@@ -447,8 +542,14 @@ class Simulation:
 
     # -- inverse kinematics -----------------------------------------------------------
 
-    def ik(self, world_from_tool: Transform, seed: Sequence[float] | None = None, ignore: Iterable[str] = (),
-           opening: float | None = None, check_collisions: bool = True) -> IKResult:
+    def ik(
+        self,
+        world_from_tool: Transform,
+        seed: Sequence[float] | None = None,
+        ignore: Iterable[str] = (),
+        opening: float | None = None,
+        check_collisions: bool = True,
+    ) -> IKResult:
         """A collision-free configuration that puts the tool at ``world_from_tool``.
 
         Tries every analytic solution (up to eight, each joint taken nearest ``seed``,
@@ -459,7 +560,9 @@ class Simulation:
         """
         ref = self.neutral if seed is None else seed
         target = np.asarray(world_from_tool, dtype=float)
-        candidates, rejected, reason = ik_candidates(self.base_from_flange(target), self.limits, ref)
+        candidates, rejected, reason = ik_candidates(
+            self.base_from_flange(target), self.limits, ref
+        )
         notes = list(rejected)
         if not candidates:
             why = reason or f"no solution inside the joint limits ({len(rejected)} rejected)"
@@ -473,16 +576,29 @@ class Simulation:
                 hits = self.collisions(skip, first=True) if check_collisions else []
                 if not hits:
                     residual = pose_error(self.world_from_tool(q), target)
-                    return IKResult(True, q, "", residual, len(candidates) + len(rejected), tuple(notes))
+                    return IKResult(
+                        True, q, "", residual, len(candidates) + len(rejected), tuple(notes)
+                    )
                 notes.append(f"solution {np.round(q, 3).tolist()}: {hits[0]}")
         collided = [n for n in notes if " hits " in n]
         first_hit = collided[0].split(": ", 1)[1]
-        return IKResult(False, None, f"all {len(candidates)} solutions collide (first: {first_hit})",
-                        tried=len(candidates) + len(rejected), rejected=tuple(notes))
+        return IKResult(
+            False,
+            None,
+            f"all {len(candidates)} solutions collide (first: {first_hit})",
+            tried=len(candidates) + len(rejected),
+            rejected=tuple(notes),
+        )
 
-    def ik_numeric(self, world_from_tool: Transform, seed: Sequence[float] | None = None,
-                   rng: np.random.Generator | None = None, restarts: int = 8, ignore: Iterable[str] = (),
-                   opening: float | None = None) -> IKResult:
+    def ik_numeric(
+        self,
+        world_from_tool: Transform,
+        seed: Sequence[float] | None = None,
+        rng: np.random.Generator | None = None,
+        restarts: int = 8,
+        ignore: Iterable[str] = (),
+        opening: float | None = None,
+    ) -> IKResult:
         """pybullet's damped-least-squares IK, restarted from random configurations.
 
         A cross-check of :meth:`ik`: the first start is ``seed`` (default the neutral
@@ -501,33 +617,57 @@ class Simulation:
         with self.saved():
             if opening is not None:
                 self.set_opening(opening)
-            fingers = [pb.getJointState(self.robot, j, physicsClientId=c)[0] for j in self.finger_joints]
+            fingers = [
+                pb.getJointState(self.robot, j, physicsClientId=c)[0] for j in self.finger_joints
+            ]
             for attempt in range(restarts):
                 start = ref if attempt == 0 else rng.uniform(-np.pi, np.pi, 6)
                 self.set_q(start)
                 q = np.asarray(start, dtype=float)
                 for _ in range(4):  # pybullet iterates from the current state: iterate a few rounds
                     sol = pb.calculateInverseKinematics(
-                        self.robot, self.tool_link, target[:3, 3].tolist(), quaternion_xyzw(target),
-                        lowerLimits=lower, upperLimits=upper, jointRanges=[u - v for u, v in zip(upper, lower, strict=True)],
-                        restPoses=[*q.tolist(), *fingers], maxNumIterations=200, residualThreshold=1e-7,
-                        physicsClientId=c)
+                        self.robot,
+                        self.tool_link,
+                        target[:3, 3].tolist(),
+                        quaternion_xyzw(target),
+                        lowerLimits=lower,
+                        upperLimits=upper,
+                        jointRanges=[u - v for u, v in zip(upper, lower, strict=True)],
+                        restPoses=[*q.tolist(), *fingers],
+                        maxNumIterations=200,
+                        residualThreshold=1e-7,
+                        physicsClientId=c,
+                    )
                     q = np.asarray(sol[: len(self.arm_joints)], dtype=float)
                     self.set_q(q)
                 dp, da = pose_error(self.world_from_tool(q), target)
                 if dp > 1e-4 or da > 1e-3:
-                    notes.append(f"start {attempt}: residual {dp * 1000:.2f} mm, {math.degrees(da):.2f} deg")
+                    notes.append(
+                        f"start {attempt}: residual {dp * 1000:.2f} mm, {math.degrees(da):.2f} deg"
+                    )
                     continue
                 hits = self.collisions(skip, first=True)
                 if hits:
                     notes.append(f"start {attempt}: {hits[0]}")
                     continue
-                return IKResult(True, tuple(float(v) for v in q), "", (dp, da), attempt + 1, tuple(notes))
-        return IKResult(False, None, f"no converged collision-free solution in {restarts} starts",
-                        tried=restarts, rejected=tuple(notes))
+                return IKResult(
+                    True, tuple(float(v) for v in q), "", (dp, da), attempt + 1, tuple(notes)
+                )
+        return IKResult(
+            False,
+            None,
+            f"no converged collision-free solution in {restarts} starts",
+            tried=restarts,
+            rejected=tuple(notes),
+        )
 
-    def reach(self, world_from_component: Transform, grasps: Sequence[Grasp], seed: Sequence[float] | None = None,
-              ignore: Iterable[str] = ()) -> ReachResult:
+    def reach(
+        self,
+        world_from_component: Transform,
+        grasps: Sequence[Grasp],
+        seed: Sequence[float] | None = None,
+        ignore: Iterable[str] = (),
+    ) -> ReachResult:
         """The first grasp (in the given order) whose tool pose has a collision-free IK solution.
 
         ``ignore`` lists bodies not to check, such as the held part itself and what it
@@ -536,9 +676,13 @@ class Simulation:
         skip = tuple(ignore)
         reasons: list[str] = []
         for g in grasps:
-            result = self.ik(np.asarray(world_from_component) @ g.matrix, seed, skip, opening=g.opening)
+            result = self.ik(
+                np.asarray(world_from_component) @ g.matrix, seed, skip, opening=g.opening
+            )
             if result.ok:
                 return ReachResult(True, g, result, "", len(reasons) + 1)
             reasons.append(f"{g.name}: {result.reason}")
         summary = "; ".join(reasons[:3]) + ("; ..." if len(reasons) > 3 else "")
-        return ReachResult(False, None, None, f"no grasp of {len(grasps)} works ({summary})", len(reasons))
+        return ReachResult(
+            False, None, None, f"no grasp of {len(grasps)} works ({summary})", len(reasons)
+        )

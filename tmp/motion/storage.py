@@ -74,7 +74,9 @@ def _rows(seq: Sequence[Part], per_row: int) -> list[list[Part]]:
     return [list(seq[i : i + per_row]) for i in range(0, len(seq), per_row)]
 
 
-def layout_storage(parts: Sequence[Part], config: StorageConfig, gripper: GripperModel = RG2) -> StorageLayout:
+def layout_storage(
+    parts: Sequence[Part], config: StorageConfig, gripper: GripperModel = RG2
+) -> StorageLayout:
     """Place every part of a bill in the storage area.
 
     Parameters
@@ -112,12 +114,16 @@ def layout_storage(parts: Sequence[Part], config: StorageConfig, gripper: Grippe
             per_row = int(math.floor(sx / tray.pitch + 1e-9))
             widest = max(max(p.spec.size[0], p.spec.size[1]) for p in mine)
             if per_row < 1 or widest > tray.pitch:
-                raise fail(f"bracket tray pitch {tray.pitch} m holds no {widest * 1000:.0f} mm bracket")
+                raise fail(
+                    f"bracket tray pitch {tray.pitch} m holds no {widest * 1000:.0f} mm bracket"
+                )
             rows = _rows(mine, per_row)
             depth = len(rows) * tray.pitch
             used_x = min(len(mine), per_row) * tray.pitch
             centre = translation(-sx / 2 + used_x / 2, cursor - depth / 2, tray.height / 2)
-            supports.append(block("bracket_tray", (used_x, depth, tray.height), area @ centre, SUPPORT_COLOR))
+            supports.append(
+                block("bracket_tray", (used_x, depth, tray.height), area @ centre, SUPPORT_COLOR)
+            )
             for r, row in enumerate(rows):
                 y = cursor - tray.pitch * (r + 0.5)
                 for c, part in enumerate(row):
@@ -142,13 +148,25 @@ def layout_storage(parts: Sequence[Part], config: StorageConfig, gripper: Grippe
                 y = cursor - row_depth * (r + 0.5)
                 used_x = len(row) * rack.pitch
                 for side in (-1, 1):
-                    rib = translation(-sx / 2 + used_x / 2, y + side * rack.rib_spacing / 2, rack.rib_height / 2)
-                    supports.append(block(f"dowel_rack_{r + 1}_{'ab'[side > 0]}",
-                                          (used_x, rack.rib_width, rack.rib_height), area @ rib, SUPPORT_COLOR))
+                    rib = translation(
+                        -sx / 2 + used_x / 2, y + side * rack.rib_spacing / 2, rack.rib_height / 2
+                    )
+                    supports.append(
+                        block(
+                            f"dowel_rack_{r + 1}_{'ab'[side > 0]}",
+                            (used_x, rack.rib_width, rack.rib_height),
+                            area @ rib,
+                            SUPPORT_COLOR,
+                        )
+                    )
                 for c, part in enumerate(row):
                     # Lying across the ribs: axis along the area's y, the dowel's +x up.
-                    surface = area @ translation(-sx / 2 + rack.pitch * (c + 0.5), y, rack.rib_height)
-                    surface = surface @ np.array([[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+                    surface = area @ translation(
+                        -sx / 2 + rack.pitch * (c + 0.5), y, rack.rib_height
+                    )
+                    surface = surface @ np.array(
+                        [[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]]
+                    )
                     slots.append(_slot(part, section, dowel_lying(surface, part.spec), gripper))
             cursor -= len(rows) * row_depth
         else:
@@ -156,27 +174,41 @@ def layout_storage(parts: Sequence[Part], config: StorageConfig, gripper: Grippe
             column = max(p.spec.size[0] for p in mine) + rack.column_gap
             per_row = int(math.floor(sx / column + 1e-9))
             if per_row < 1:
-                raise fail(f"a {column - rack.column_gap} m panel does not fit the area's {sx} m width")
+                raise fail(
+                    f"a {column - rack.column_gap} m panel does not fit the area's {sx} m width"
+                )
             rows = _rows(mine, per_row)
             for r, row in enumerate(rows):
                 y = cursor - rack.pitch * (r + 0.5)
                 used_x = len(row) * column
                 base = translation(-sx / 2 + used_x / 2, y, rack.base_height / 2)
-                supports.append(block(f"panel_rack_{r + 1}", (used_x, min(0.6 * rack.pitch, 0.03), rack.base_height),
-                                      area @ base, SUPPORT_COLOR))
+                supports.append(
+                    block(
+                        f"panel_rack_{r + 1}",
+                        (used_x, min(0.6 * rack.pitch, 0.03), rack.base_height),
+                        area @ base,
+                        SUPPORT_COLOR,
+                    )
+                )
                 for c, part in enumerate(row):
                     surface = area @ translation(-sx / 2 + column * (c + 0.5), y, 0.0)
-                    pose = panel_standing(surface, part.spec, bottom=rack.base_height - rack.slot_depth)
+                    pose = panel_standing(
+                        surface, part.spec, bottom=rack.base_height - rack.slot_depth
+                    )
                     slots.append(_slot(part, section, pose, gripper))
             cursor -= len(rows) * rack.pitch
     depth = sy / 2 - cursor
     if depth > sy + 1e-9:
-        raise fail(f"the bill needs {depth:.3f} m of depth, the area has {sy:.3f} m "
-                   f"(enlarge the area or reduce the pitches)")
+        raise fail(
+            f"the bill needs {depth:.3f} m of depth, the area has {sy:.3f} m "
+            f"(enlarge the area or reduce the pitches)"
+        )
     return StorageLayout(tuple(slots), tuple(supports), depth)
 
 
-def _slot(part: Part, section: str, world_from_component: Transform, gripper: GripperModel) -> StorageSlot:
+def _slot(
+    part: Part, section: str, world_from_component: Transform, gripper: GripperModel
+) -> StorageSlot:
     grasp = grasp_named(part.spec, STORAGE_GRASPS[section], gripper)
     rows = tuple(tuple(float(v) for v in row) for row in world_from_component)
     return StorageSlot(part, section, rows, grasp)

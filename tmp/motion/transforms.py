@@ -83,7 +83,9 @@ def inverse(a_from_b: Transform) -> Transform:
     return out
 
 
-def frame_from_axes(origin: Sequence[float], x_axis: Sequence[float], z_axis: Sequence[float]) -> Transform:
+def frame_from_axes(
+    origin: Sequence[float], x_axis: Sequence[float], z_axis: Sequence[float]
+) -> Transform:
     """A frame at ``origin`` with the given z axis and x axis (x is made orthogonal to z)."""
     z = np.asarray(z_axis, dtype=float)
     z = z / np.linalg.norm(z)
@@ -104,7 +106,9 @@ def pose_error(a_from_b: Transform, a_from_c: Transform) -> tuple[float, float]:
     dp = float(np.linalg.norm(a_from_b[:3, 3] - a_from_c[:3, 3]))
     r = a_from_b[:3, :3].T @ a_from_c[:3, :3]
     # atan2 of sine and cosine stays accurate near 0, where acos of the trace does not.
-    sin = 0.5 * math.sqrt((r[2, 1] - r[1, 2]) ** 2 + (r[0, 2] - r[2, 0]) ** 2 + (r[1, 0] - r[0, 1]) ** 2)
+    sin = 0.5 * math.sqrt(
+        (r[2, 1] - r[1, 2]) ** 2 + (r[0, 2] - r[2, 0]) ** 2 + (r[1, 0] - r[0, 1]) ** 2
+    )
     cos = (float(np.trace(r)) - 1.0) / 2.0
     return dp, math.atan2(sin, cos)
 
@@ -115,16 +119,36 @@ def quaternion_xyzw(a_from_b: Transform) -> tuple[float, float, float, float]:
     tr = float(np.trace(r))
     if tr > 0.0:
         s = math.sqrt(tr + 1.0) * 2.0
-        w, x, y, z = 0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s
+        w, x, y, z = (
+            0.25 * s,
+            (r[2, 1] - r[1, 2]) / s,
+            (r[0, 2] - r[2, 0]) / s,
+            (r[1, 0] - r[0, 1]) / s,
+        )
     elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
         s = math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2]) * 2.0
-        w, x, y, z = (r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s
+        w, x, y, z = (
+            (r[2, 1] - r[1, 2]) / s,
+            0.25 * s,
+            (r[0, 1] + r[1, 0]) / s,
+            (r[0, 2] + r[2, 0]) / s,
+        )
     elif r[1, 1] > r[2, 2]:
         s = math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2]) * 2.0
-        w, x, y, z = (r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s
+        w, x, y, z = (
+            (r[0, 2] - r[2, 0]) / s,
+            (r[0, 1] + r[1, 0]) / s,
+            0.25 * s,
+            (r[1, 2] + r[2, 1]) / s,
+        )
     else:
         s = math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1]) * 2.0
-        w, x, y, z = (r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s
+        w, x, y, z = (
+            (r[1, 0] - r[0, 1]) / s,
+            (r[0, 2] + r[2, 0]) / s,
+            (r[1, 2] + r[2, 1]) / s,
+            0.25 * s,
+        )
     return float(x), float(y), float(z), float(w)
 
 

@@ -130,9 +130,13 @@ def arm_shapes(dh: DHTable = UR5E_DH) -> tuple[Shape, ...]:
         _cylinder(4, wrist, at(x_wrist, -0.035, d1), at(x_wrist, d4 - wrist, d1)),
         # wrist 2: its housing along joint 5's axis (down at q = 0) and joint 6's housing
         _cylinder(5, wrist, at(x_wrist, d4, d1 + wrist), at(x_wrist, d4, z_wrist3)),
-        _cylinder(5, wrist, at(x_wrist, d4 - wrist, z_wrist3), at(x_wrist, d4 + d6 - 0.020, z_wrist3)),
+        _cylinder(
+            5, wrist, at(x_wrist, d4 - wrist, z_wrist3), at(x_wrist, d4 + d6 - 0.020, z_wrist3)
+        ),
         # wrist 3: the tool flange (63 mm)
-        _cylinder(6, 0.0315, at(x_wrist, d4 + d6 - 0.020, z_wrist3), at(x_wrist, d4 + d6, z_wrist3)),
+        _cylinder(
+            6, 0.0315, at(x_wrist, d4 + d6 - 0.020, z_wrist3), at(x_wrist, d4 + d6, z_wrist3)
+        ),
     )
 
 
@@ -153,7 +157,9 @@ def _geometry(kind: str, size: Sequence[float]) -> str:
     return f'<box size="{_fmt(size)}"/>'
 
 
-def _link(name: str, mass: float, shapes: Sequence[tuple[str, Sequence[float], Transform]], color: str) -> str:
+def _link(
+    name: str, mass: float, shapes: Sequence[tuple[str, Sequence[float], Transform]], color: str
+) -> str:
     lines = [f'  <link name="{name}">']
     inertia = max(mass, 1e-3) * 1e-3
     lines.append(
@@ -171,10 +177,21 @@ def _link(name: str, mass: float, shapes: Sequence[tuple[str, Sequence[float], T
     return "\n".join(lines)
 
 
-def _joint(name: str, kind: str, parent: str, child: str, origin: Transform, axis: str = "0 0 1",
-           limit: str = "") -> str:
-    body = [f'  <joint name="{name}" type="{kind}">', f'    <parent link="{parent}"/>',
-            f'    <child link="{child}"/>', f"    {_origin(origin)}"]
+def _joint(
+    name: str,
+    kind: str,
+    parent: str,
+    child: str,
+    origin: Transform,
+    axis: str = "0 0 1",
+    limit: str = "",
+) -> str:
+    body = [
+        f'  <joint name="{name}" type="{kind}">',
+        f'    <parent link="{parent}"/>',
+        f'    <child link="{child}"/>',
+        f"    {_origin(origin)}",
+    ]
     if kind != "fixed":
         body.append(f'    <axis xyz="{axis}"/>')
         body.append(f"    {limit}")
@@ -217,17 +234,35 @@ def generate_urdf(
     out.append(_joint("flange_joint", "fixed", "wrist_3_link", "flange", dh.link_offset(5)))
     bx, by, bz = gripper.body_size
     fx, fy, fz = gripper.finger_size
-    out.append(_link("gripper_body", gripper.mass, [("box", (bx, by, bz), translation(0, 0, bz / 2))], "gripper"))
+    out.append(
+        _link(
+            "gripper_body",
+            gripper.mass,
+            [("box", (bx, by, bz), translation(0, 0, bz / 2))],
+            "gripper",
+        )
+    )
     out.append(_joint("gripper_mount", "fixed", "flange", "gripper_body", np.eye(4)))
     half = gripper.stroke / 2.0
     limit = f'<limit lower="0" upper="{half:.12g}" effort="40" velocity="0.2"/>'
     for side, sign in (("left", 1.0), ("right", -1.0)):
         finger = [("box", (fx, fy, fz), translation(0, sign * fy / 2, fz / 2))]
         out.append(_link(f"finger_{side}", 0.02, finger, "gripper"))
-        out.append(_joint(f"finger_{side}_joint", "prismatic", "gripper_body", f"finger_{side}",
-                          translation(0, 0, bz), axis=f"0 {sign:g} 0", limit=limit))
+        out.append(
+            _joint(
+                f"finger_{side}_joint",
+                "prismatic",
+                "gripper_body",
+                f"finger_{side}",
+                translation(0, 0, bz),
+                axis=f"0 {sign:g} 0",
+                limit=limit,
+            )
+        )
     out.append(_link("tool", 0.0, [], "gripper"))
-    out.append(_joint("tool_joint", "fixed", "flange", "tool", translation(0, 0, gripper.tcp_depth)))
+    out.append(
+        _joint("tool_joint", "fixed", "flange", "tool", translation(0, 0, gripper.tcp_depth))
+    )
     out.append("</robot>")
     return "\n".join(out) + "\n"
 
@@ -247,9 +282,15 @@ def flange_from_tool(gripper: GripperModel = RG2) -> Transform:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Write (or ``--check``) the committed URDF."""
-    parser = argparse.ArgumentParser(prog="python -m tmp.motion.urdf", description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default=str(URDF_PATH), help="where to write (default: %(default)s)")
-    parser.add_argument("--check", action="store_true", help="exit 1 if the file differs from the generator")
+    parser = argparse.ArgumentParser(
+        prog="python -m tmp.motion.urdf", description=__doc__.splitlines()[0]
+    )
+    parser.add_argument(
+        "--out", default=str(URDF_PATH), help="where to write (default: %(default)s)"
+    )
+    parser.add_argument(
+        "--check", action="store_true", help="exit 1 if the file differs from the generator"
+    )
     args = parser.parse_args(argv)
     if args.check:
         current = Path(args.out).read_text(encoding="utf-8") if Path(args.out).exists() else ""
@@ -263,4 +304,3 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 if __name__ == "__main__":  # pragma: no cover
     raise SystemExit(main())
-
