@@ -56,15 +56,20 @@ class Design:
         """The connections of one bracket."""
         return tuple(c for c in self.connections if c.bracket == bracket)
 
-    def graph(self) -> nx.Graph:
-        """The labelled incidence graph: component and bracket nodes, connection edges."""
+    def graph(self, attach_points: bool = True) -> nx.Graph:
+        """The labelled incidence graph: component and bracket nodes, connection edges.
+
+        Edges carry the slot and, unless ``attach_points`` is false (automorphisms
+        ignore attach-point names), the attach point.
+        """
         g = nx.Graph()
         for name, kind, _cfg in self.components:
             g.add_node(("c", name), label=f"component:{kind}")
         for name, btype in self.brackets:
             g.add_node(("b", name), label=f"bracket:{btype}")
         for c in self.connections:
-            g.add_edge(("c", c.component), ("b", c.bracket), label=f"{c.slot}|{c.attach_point}")
+            label = f"{c.slot}|{c.attach_point}" if attach_points else c.slot
+            g.add_edge(("c", c.component), ("b", c.bracket), label=label)
         return g
 
     def signature(self) -> Counter[tuple[str, ...]]:

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 
-import networkx as nx
 from networkx.algorithms.isomorphism import GraphMatcher
 
 from asp.design import Design
@@ -46,17 +45,6 @@ class Automorphism:
         return dict(self.brackets)
 
 
-def _symmetry_graph(design: Design) -> nx.Graph:
-    g = nx.Graph()
-    for name, kind, _cfg in design.components:
-        g.add_node(("c", name), label=f"component:{kind}")
-    for name, btype in design.brackets:
-        g.add_node(("b", name), label=f"bracket:{btype}")
-    for c in design.connections:
-        g.add_edge(("c", c.component), ("b", c.bracket), label=c.slot)
-    return g
-
-
 def automorphisms(design: Design, limit: int = MAX_GROUP) -> tuple[Automorphism, ...]:
     """The automorphism group of a design, identity first, in a stable order.
 
@@ -65,7 +53,7 @@ def automorphisms(design: Design, limit: int = MAX_GROUP) -> tuple[Automorphism,
     OverflowError
         When the group has more than ``limit`` elements.
     """
-    g = _symmetry_graph(design)
+    g = design.graph(attach_points=False)
     same = lambda a, b: a["label"] == b["label"]  # noqa: E731
     out = []
     for mapping in GraphMatcher(g, g, node_match=same, edge_match=same).isomorphisms_iter():

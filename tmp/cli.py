@@ -479,7 +479,14 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
         raise _BadFlag("the schedule failed validation (a bug: please report it)")
     if args.gantt and sched.status.has_solution:
         fmt = "svg" if args.gantt.lower().endswith(".svg") else "png"
-        atomic_write(args.gantt, gantt_bytes(sched, fmt, f"{task.name} recipe {recipe.id}"))
+        from tmp.outputs import with_spots
+
+        atomic_write(
+            args.gantt,
+            gantt_bytes(
+                with_spots(result.operations, sched), fmt, f"{task.name} recipe {recipe.id}"
+            ),
+        )
     if args.json:
         doc = {
             "task": task.name,
@@ -512,7 +519,7 @@ def _print_schedule(task: Any, recipe: Any, result: Any) -> None:
 def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
     from tmp import graph as pg
     from tmp.io import atomic_write, atomic_write_json
-    from tmp.outputs import plans_document
+    from tmp.outputs import plans_document, with_spots
     from tmp.pipeline import NoDesign, gantt_bytes, load_design, load_scene_or_default
     from tmp.plans import rank
 
@@ -558,7 +565,8 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
             title = f"{task.name} plan {plan.rank}: recipe {plan.recipe.id}, makespan {plan.makespan:.1f} s"
             for fmt in ("png", "svg"):
                 atomic_write(
-                    out / f"plan_{plan.rank}.{fmt}", gantt_bytes(plan.schedule, fmt, title)
+                    out / f"plan_{plan.rank}.{fmt}",
+                    gantt_bytes(with_spots(plan.operations, plan.schedule), fmt, title),
                 )
             anchor = dict(plan.schedule.choices)["anchor"]
             from tmp.operations import build_operations

@@ -20,6 +20,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections import defaultdict
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from asp.design import Design
@@ -42,6 +43,9 @@ from cpsat import (
 )
 from tmp.errors import TmpError
 from tmp.scene import Scene
+
+SPOTS = "build_spots"
+"""str: The resource that pools the scene's build spots (see assign_spots)."""
 
 MATING_TOLERANCE_DEG = 15.0
 """float: Two insertion directions closer than this can be mated by one straight move."""
@@ -102,6 +106,7 @@ class OperationsModel:
     mating: tuple[MatingRule, ...]
     neighbours: tuple[tuple[str, tuple[str, ...]], ...]  # possible neighbours
     candidates: tuple[tuple[str, tuple[str, ...]], ...] = ()  # bracket -> its possible hosts
+    spots: tuple[str, ...] = ()  # the scene's build spots, pooled as one resource
 
     def op(self, op_id: str) -> OpInfo:
         """The meaning of one operation."""
@@ -223,6 +228,60 @@ def build_operations(
     def durations(kind: str, where: str, **filters: str | None) -> tuple[AgentOption, ...]:
         return _options(template_for(task, kind, where, **filters), scene)
 
+    def add_screws(
+        prefix: str,
+        suffix: str,
+        where: str,
+        zone: str,
+        guard: tuple[Guard, ...],
+        what: tuple[str, str, str],
+        owner: tuple[str, str, str, str | None],
+        place: str,
+        snap: str,
+    ) -> list[str]:
+        """Position and fasten each screw of one connection, after its snap; the screws
+        of one connection are interchangeable, so they go in order (a sound symmetry
+        break). Returns the fasten operations."""
+        btype, slot, kind = what
+        subtask, element, bracket, assembly = owner
+        fastens: list[str] = []
+        for k, screw in enumerate(_screws(task, btype, slot), 1):
+            ids = (f"position:{prefix}:{k}{suffix}", f"fasten:{prefix}:{k}{suffix}")
+            for op_id, op_kind, verb in zip(
+                ids, ("position_screw", "fasten_screw"), ("position", "fasten"), strict=True
+            ):
+                add(
+                    Operation(
+                        op_id,
+                        op_kind,
+                        durations(op_kind, where, bracket=btype, slot=slot, component=kind),
+                        (zone,),
+                        guard,
+                        f"{verb} {screw}",
+                    ),
+                    OpInfo(
+                        op_id,
+                        op_kind,
+                        subtask,
+                        element,
+                        where,
+                        bracket=bracket,
+                        assembly=assembly,
+                        screw=screw,
+                        label=f"{verb} {screw} {place}",
+                    ),
+                )
+            prec.extend([Precedence(snap, ids[0]), Precedence(ids[0], ids[1])])
+            if k > 1:
+                prec.extend(
+                    [
+                        Precedence(f"position:{prefix}:{k - 1}{suffix}", ids[0]),
+                        Precedence(f"fasten:{prefix}:{k - 1}{suffix}", ids[1]),
+                    ]
+                )
+            fastens.append(ids[1])
+        return fastens
+
     def hosting(x: str, h: str) -> tuple[Guard, ...]:
         """The guard "H hosts X": nothing when the host is fixed."""
         return (Guard.pick(f"host:{x}", h),) if len(cand[x]) > 1 else ()
@@ -340,65 +399,24 @@ def build_operations(
                     Precedence(tx, snap),
                 ]
                 ends.append(snap)
-                for k, screw in enumerate(_screws(task, btype, slot), 1):
-                    pos = add(
-                        Operation(
-                            f"position:{x}:{k}@{at}",
-                            "position_screw",
-                            durations(
-                                "position_screw", where, bracket=btype, slot=slot, component=kind
-                            ),
-                            (zone,),
-                            gx,
-                            f"position {screw}",
-                        ),
-                        OpInfo(
-                            f"position:{x}:{k}@{at}",
-                            "position_screw",
-                            f"build:{e}",
-                            e,
-                            where,
-                            bracket=x,
-                            screw=screw,
-                            label=f"position {screw} in {x}",
-                        ),
-                    )
-                    fas = add(
-                        Operation(
-                            f"fasten:{x}:{k}@{at}",
-                            "fasten_screw",
-                            durations(
-                                "fasten_screw", where, bracket=btype, slot=slot, component=kind
-                            ),
-                            (zone,),
-                            gx,
-                            f"fasten {screw}",
-                        ),
-                        OpInfo(
-                            f"fasten:{x}:{k}@{at}",
-                            "fasten_screw",
-                            f"build:{e}",
-                            e,
-                            where,
-                            bracket=x,
-                            screw=screw,
-                            label=f"fasten {screw} in {x}",
-                        ),
-                    )
-                    prec += [Precedence(snap, pos), Precedence(pos, fas)]
-                    if k > 1:  # the screws of one connection are interchangeable: in order
-                        prec += [
-                            Precedence(f"position:{x}:{k - 1}@{at}", pos),
-                            Precedence(f"fasten:{x}:{k - 1}@{at}", fas),
-                        ]
-                    ends.append(fas)
+                ends += add_screws(
+                    x,
+                    f"@{at}",
+                    where,
+                    zone,
+                    gx,
+                    (btype, slot, kind),
+                    (f"build:{e}", e, x, None),
+                    f"in {x}",
+                    snap,
+                )
             if loc == "spot" and spots:
                 spans.append(
                     Span(
                         f"spot:{e}",
                         tuple(starts),
                         (f"move:{e}",),
-                        tuple(spots),
+                        (SPOTS,),
                         g,
                         f"a build spot holds {e} from its first transfer until it moves",
                     )
@@ -503,59 +521,17 @@ def build_operations(
         prec += [
             Precedence(s, snap, reason=f"{x} is on its host before {aid}") for s in bracket_snaps[x]
         ]
-        for k, screw in enumerate(_screws(task, btype, conn.slot), 1):
-            pos = add(
-                Operation(
-                    f"position:{aid}:{k}",
-                    "position_screw",
-                    durations(
-                        "position_screw", "object", bracket=btype, slot=conn.slot, component=kind
-                    ),
-                    ("object",),
-                    ga,
-                    f"position {screw}",
-                ),
-                OpInfo(
-                    f"position:{aid}:{k}",
-                    "position_screw",
-                    f"assembly:{aid}",
-                    fixed_host or c,
-                    "object",
-                    bracket=x,
-                    assembly=aid,
-                    screw=screw,
-                    label=f"position {screw} at {aid}",
-                ),
-            )
-            fas = add(
-                Operation(
-                    f"fasten:{aid}:{k}",
-                    "fasten_screw",
-                    durations(
-                        "fasten_screw", "object", bracket=btype, slot=conn.slot, component=kind
-                    ),
-                    ("object",),
-                    ga,
-                    f"fasten {screw}",
-                ),
-                OpInfo(
-                    f"fasten:{aid}:{k}",
-                    "fasten_screw",
-                    f"assembly:{aid}",
-                    fixed_host or c,
-                    "object",
-                    bracket=x,
-                    assembly=aid,
-                    screw=screw,
-                    label=f"fasten {screw} at {aid}",
-                ),
-            )
-            prec += [Precedence(snap, pos), Precedence(pos, fas)]
-            if k > 1:
-                prec += [
-                    Precedence(f"position:{aid}:{k - 1}", pos),
-                    Precedence(f"fasten:{aid}:{k - 1}", fas),
-                ]
+        add_screws(
+            aid,
+            "",
+            "object",
+            "object",
+            ga,
+            (btype, conn.slot, kind),
+            (f"assembly:{aid}", fixed_host or c, x, aid),
+            f"at {aid}",
+            snap,
+        )
         # The move that makes the assembly: the host's or the component's, whichever is later.
         for h in others:
             g = hosting(x, h)
@@ -669,7 +645,11 @@ def build_operations(
         precedences=tuple(prec),
         after_one_of=tuple(after),
         zones=(*scene.zones, *build_zones),
-        resources=tuple(Resource(s) for s in spots),
+        # The spots are interchangeable for the schedule (no duration depends on which
+        # one): one pool of capacity len(spots) is exact, since intervals that never
+        # overlap more than k at a time can always be given k spots (assign_spots), and
+        # it spares the solver the k! relabellings of identical spots.
+        resources=(Resource(SPOTS, len(spots)),) if spots else (),
         spans=tuple(spans),
         orders=tuple(orders.values()),
         forbidden=tuple(forbidden),
@@ -683,6 +663,7 @@ def build_operations(
         tuple(mating),
         tuple((e, tuple(sorted(neighbours[e]))) for e in elements),
         tuple(sorted(cand.items())),
+        tuple(spots),
     )
 
 
@@ -778,3 +759,20 @@ def human_idle_bound(om: OperationsModel) -> float:
 def _present_with(op: Operation, anchor: str) -> bool:
     """Whether ``op`` is present when ``anchor`` is the anchor (other guards: maybe)."""
     return not any(g.name == "anchor" and (g.option == anchor) == g.negated for g in op.guard)
+
+
+def assign_spots(
+    schedule_spans: Sequence[tuple[str, float, float]], spots: Sequence[str]
+) -> dict[str, str]:
+    """Give each element's build-spot span a concrete spot: first free, by start time.
+
+    ``schedule_spans`` holds (element, start, end). Interval graphs are perfect, so the
+    pool's capacity (never more spans at once than spots) guarantees this succeeds.
+    """
+    free_at = dict.fromkeys(spots, -math.inf)
+    out: dict[str, str] = {}
+    for element, start, end in sorted(schedule_spans, key=lambda t: (t[1], t[2], t[0])):
+        spot = next(s for s in spots if free_at[s] <= start + 1e-9)
+        out[element] = spot
+        free_at[spot] = end
+    return out

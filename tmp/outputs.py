@@ -6,10 +6,11 @@ seconds. The JSON Schema is ``docs/plans.schema.json``.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from cpsat import Guard, Schedule
-from tmp.operations import OperationsModel
+from tmp.operations import OperationsModel, assign_spots
 from tmp.plans import Plan, Ranking, sequential_time
 
 SCHEMA_VERSION = 1
@@ -56,9 +57,9 @@ def plan_document(plan: Plan) -> dict[str, Any]:
     om = plan.operations
     after = waits_for(om, s)
     zones = {op.id: list(op.zones) for op in om.model.operations}
-    spot_of = {
-        span.id[len("spot:") :]: span.resource for span in s.spans if span.id.startswith("spot:")
-    }
+    spot_of = assign_spots(
+        [(span.id[len("spot:") :], span.start, span.end) for span in s.spans if span.id.startswith("spot:")], om.spots
+    )
     assert s.makespan is not None
     operations = []
     for op in s.operations:
@@ -115,3 +116,13 @@ def plans_document(ranking: Ranking, settings: dict[str, Any]) -> dict[str, Any]
         "reason": ranking.reason,
         "plans": [plan_document(p) for p in ranking.plans],
     }
+
+
+def with_spots(om: OperationsModel, schedule: Schedule) -> Schedule:
+    """The schedule with each build-spot span on a concrete spot (for Gantt charts)."""
+    spans = [(sp.id[len("spot:") :], sp.start, sp.end) for sp in schedule.spans if sp.id.startswith("spot:")]
+    spot_of = assign_spots(spans, om.spots)
+    renamed = tuple(
+        replace(sp, resource=spot_of[sp.id[len("spot:") :]]) if sp.id.startswith("spot:") else sp for sp in schedule.spans
+    )
+    return replace(schedule, spans=renamed)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from asp.design import Design, derive_designs
@@ -17,7 +17,7 @@ from asp.recipes import Recipe, build_recipe, enumerate_recipes
 from asp.task import Task, load_task
 from cpsat import Schedule, SolveStatus, plot_gantt, solve, validate
 from tmp.errors import TmpError
-from tmp.operations import OperationsModel, build_operations
+from tmp.operations import OperationsModel, build_operations, human_idle_bound
 from tmp.scene import DEFAULT_SCENE, Scene, load_scene
 
 RECIPE_SEARCH_LIMIT = 200_000
@@ -126,6 +126,7 @@ def schedule_recipe(
 ) -> Scheduled:
     """Build the operations model of one recipe, solve it, and validate the result."""
     om = build_operations(task, design, scene, recipe)
+    om = replace(om, model=replace(om.model, known_lower_bound=human_idle_bound(om)))
     schedule = solve(om.model, time_limit=time_limit, workers=workers, seed=seed)
     violations: tuple[str, ...] = ()
     sequential = 0.0

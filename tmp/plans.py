@@ -81,13 +81,7 @@ def _with_bound(om: OperationsModel) -> OperationsModel:
 
 
 def schedule_one(
-    task: Task,
-    design: Design,
-    scene: Scene,
-    recipe: Recipe,
-    time_limit: float,
-    workers: int,
-    seed: int,
+    task: Task, design: Design, scene: Scene, recipe: Recipe, time_limit: float, workers: int, seed: int
 ) -> tuple[OperationsModel, Schedule]:
     """The operations model of one recipe and its schedule, validated."""
     om = _with_bound(build_operations(task, design, scene, recipe))

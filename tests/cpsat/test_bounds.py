@@ -2,8 +2,16 @@
 
 from __future__ import annotations
 
+import pytest
+
 from cpsat import Agent, AgentOption, Choice, Guard, Operation, Precedence, SchedulingModel
-from cpsat.bounds import agent_load_bound, chain_bound, kind_load_bound, lower_bound_ticks
+from cpsat.bounds import (
+    agent_load_bound,
+    chain_bound,
+    kind_load_bound,
+    known_bound,
+    lower_bound_ticks,
+)
 
 ANN, BOB, UR5 = Agent("ann", "human"), Agent("bob", "human"), Agent("ur5", "robot")
 
@@ -63,3 +71,9 @@ def test_a_precedence_cycle_gives_no_chain_bound() -> None:
         precedences=(Precedence("a", "b"), Precedence("b", "a")),
     )
     assert chain_bound(model) == 0
+
+
+@pytest.mark.parametrize(("seconds", "ticks"), [(0, 0), (2.5, 250), (2.505, 250), (1.1, 110)])
+def test_a_known_bound_is_rounded_down_to_a_tick(seconds: float, ticks: int) -> None:
+    model = SchedulingModel((ANN,), (), known_lower_bound=seconds)
+    assert known_bound(model) == ticks

@@ -600,3 +600,22 @@ def test_a_bound_the_caller_knows_is_used_and_reported() -> None:
     # A budget too small to search: the bound comes from the model alone.
     assert solve(model, time_limit=1e-9).lower_bound == 2
     assert solve(replace(model, known_lower_bound=2.5), time_limit=1e-9).lower_bound == 2.5
+
+
+def test_guards_that_contradict_the_orders_are_named(solve_valid: Solve) -> None:
+    """Each operation is present only if it does not end before the other starts; two
+    zero-length operations cannot both start before each other ends."""
+    model = SchedulingModel(
+        (ANN,),
+        (
+            op("a", "ann", 0, guard=(~Guard.order("a<b"),)),
+            op("b", "ann", 0, guard=(~Guard.order("b<a"),)),
+        ),
+        orders=(OrderLiteral("a<b", "a", "b"), OrderLiteral("b<a", "b", "a")),
+    )
+    schedule = solve_valid(model)
+    assert schedule.status is SolveStatus.INFEASIBLE
+    assert schedule.to_dict()["conflict"] == [
+        "operation a (present when not a<b)",
+        "operation b (present when not b<a)",
+    ]

@@ -1,0 +1,77 @@
+"""Scheduling figures for BENCHMARKS.md (the scheduler issue).
+
+Usage: .venv/bin/python benchmarks/bench_schedule.py [--time-limit S] [--skip-table]
+
+1. Every table recipe scheduled on its own, default settings (deterministic, one
+   worker, seed 0): status, makespan, bound, wall time, and the totals.
+2. The shelf recipe with every T on the top panel and every S90 on the lower panel.
+3. One recipe per object: the concurrent makespan against the sequential lead time
+   (the sum of all durations, the seed's measure).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from asp.design import derive_designs
+from asp.recipes import build_recipe, enumerate_recipes
+from asp.task import load_task
+from tmp.pipeline import schedule_recipe
+from tmp.scene import load_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run(name, recipe, time_limit):
+    task = load_task(ROOT / "tasks" / f"{name}.yaml")
+    design = derive_designs(task).designs[0]
+    t0 = time.perf_counter()
+    res = schedule_recipe(task, design, recipe, load_scene(), time_limit=time_limit)
+    wall = time.perf_counter() - t0
+    assert not res.violations, res.violations
+    return res, wall
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--time-limit", type=float, default=10.0)
+    ap.add_argument("--skip-table", action="store_true")
+    args = ap.parse_args()
+    table = load_task(ROOT / "tasks" / "table.yaml")
+    tdesign = derive_designs(table).designs[0]
+    if not args.skip_table:
+        total, proven = 0.0, 0
+        for r in enumerate_recipes(table, tdesign, limit=0).recipes:
+            res, wall = run("table", r, args.time_limit)
+            s = res.schedule
+            total += wall
+            proven += str(s.status) == "optimal"
+            print(f"table {r.id}: {s.status:8s} makespan {s.makespan:6.1f} bound {s.lower_bound:6.1f} wall {wall:5.1f} s", flush=True)
+        print(f"table: 16 recipes, {proven} proven optimal, total wall {total:.1f} s", flush=True)
+    shelf = load_task(ROOT / "tasks" / "shelf.yaml")
+    sdesign = derive_designs(shelf).designs[0]
+    hosts = {}
+    for b, t in sdesign.brackets:
+        joined = {c.component for c in sdesign.joined(b)}
+        hosts[b] = "P_top" if t == "T" else "P_low" if t == "S90" else next(iter(joined))
+    recipe = build_recipe(sdesign, hosts)
+    res, wall = run("shelf", recipe, args.time_limit)
+    s = res.schedule
+    print(f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan:.1f} bound {s.lower_bound:.1f} wall {wall:.1f} s", flush=True)
+    for name in ("table", "shelf", "chair", "console"):
+        task = load_task(ROOT / "tasks" / f"{name}.yaml")
+        design = derive_designs(task).designs[0]
+        r = recipe if name == "shelf" else enumerate_recipes(task, design, limit=1).recipes[0]
+        res, wall = run(name, r, args.time_limit)
+        s = res.schedule
+        print(
+            f"{name}: recipe {r.id}: {s.status} makespan {s.makespan:.1f} s (bound {s.lower_bound:.1f}) vs sequential "
+            f"{res.sequential:.1f} s: {res.sequential / s.makespan:.2f}x; wall {wall:.1f} s",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()
