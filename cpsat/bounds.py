@@ -15,11 +15,10 @@ All values are in ticks.
 
 from __future__ import annotations
 
-import math
 from graphlib import CycleError, TopologicalSorter
 
 from cpsat.model import Operation, SchedulingModel
-from cpsat.time import TICKS_PER_SECOND, to_ticks
+from cpsat.time import to_seconds, to_ticks
 
 
 def _alternatives(model: SchedulingModel, op: Operation) -> list[tuple[tuple[str, ...], int]]:
@@ -89,8 +88,14 @@ def chain_bound(model: SchedulingModel) -> int:
 
 
 def known_bound(model: SchedulingModel) -> int:
-    """The caller's proven bound, rounded down to a tick (a hair of float noise aside)."""
-    return math.floor(model.known_lower_bound * TICKS_PER_SECOND + 1e-9)
+    """The caller's proven bound in whole ticks, rounded down so that it stays a bound.
+
+    :func:`cpsat.time.to_ticks` rounds up; one tick less unless the bound is a whole
+    number of ticks.
+    """
+    seconds = model.known_lower_bound
+    ticks = to_ticks(seconds)
+    return ticks if to_seconds(ticks) <= seconds else ticks - 1
 
 
 def lower_bound_ticks(model: SchedulingModel) -> int:

@@ -27,13 +27,15 @@ for the schedule is that its times are multiples of the grain, which only a stri
 order ("``b`` starts before ``a`` ends", a false order literal) can notice.
 
 With ``explain=True`` every precedence, after-one-of rule, span and forbidden
-combination also gets an enforcement literal, so that a solve with those literals as
-assumptions can name the items that make the model infeasible.
+combination (and, with ``relax_guards``, every guarded operation's presence rule) also
+gets an enforcement literal, so that a solve with those literals as assumptions can
+name the items that make the model infeasible.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ortools.sat.python import cp_model
@@ -46,6 +48,7 @@ from cpsat.model import (
     GuardWeights,
     Makespan,
     Objective,
+    Operation,
     Precedence,
     SchedulingModel,
     Span,
@@ -54,7 +57,7 @@ from cpsat.model import (
 from cpsat.time import to_ticks
 
 Literal = cp_model.IntVar | cp_model.NotBooleanVariable
-Item = Precedence | AfterOneOf | Span | Forbidden
+Item = Operation | Precedence | AfterOneOf | Span | Forbidden
 
 
 @dataclass(frozen=True)
@@ -102,6 +105,8 @@ class Builder:
         A model that passed :meth:`SchedulingModel.check`.
     explain
         Give each relaxable item an enforcement literal (see :attr:`enforcers`).
+    relax_guards
+        With ``explain``, make the presence rules of guarded operations relaxable too.
 
     Attributes
     ----------
@@ -119,9 +124,12 @@ class Builder:
         With ``explain``, the enforcement literal of each relaxable item.
     """
 
-    def __init__(self, model: SchedulingModel, *, explain: bool = False) -> None:
+    def __init__(
+        self, model: SchedulingModel, *, explain: bool = False, relax_guards: bool = False
+    ) -> None:
         self.model = model
         self.explain = explain
+        self.relax_guards = explain and relax_guards
         self.cp = cp_model.CpModel()
         self.grain = _grain(model)
         # A false order literal may need one operation to start a grain before another
@@ -181,11 +189,19 @@ class Builder:
             var = self.picks[guard.name, guard.option]
         return ~var if guard.negated else var
 
-    def _all_of(self, var: cp_model.IntVar, guards: tuple[Guard, ...]) -> None:
-        """``var`` holds exactly when every guard holds (always, with no guard)."""
+    def _all_of(
+        self,
+        var: cp_model.IntVar,
+        guards: tuple[Guard, ...],
+        enforce: Sequence[cp_model.IntVar] = (),
+    ) -> None:
+        """``var`` holds exactly when every guard holds (always, with no guard).
+
+        With ``enforce`` literals, only when they hold (an operation's relaxable guard).
+        """
         lits = [self.literal(g) for g in guards]
-        self.cp.add_bool_and(lits).only_enforce_if(var)
-        self.cp.add_bool_or([~lit for lit in lits] + [var])
+        self.cp.add_bool_and(lits).only_enforce_if([var, *enforce])
+        self.cp.add_bool_or([~lit for lit in lits] + [var]).only_enforce_if(enforce)
 
     def _enforcer(self, item: Item, key: str) -> list[cp_model.IntVar]:
         """With ``explain``, a new enforcement literal for ``item``; otherwise none."""
@@ -217,7 +233,10 @@ class Builder:
         horizon = self.horizon
         for op in self.model.operations:
             present = self._bool(f"present[{op.id}]")
-            self._all_of(present, op.guard)
+            # A guard can conflict with order literals on its own, so it is relaxable.
+            relax = self.relax_guards and op.guard
+            enforce = self._enforcer(op, f"operation {op.id}") if relax else []
+            self._all_of(present, op.guard, enforce)
             start = self._int(0, horizon, f"start[{op.id}]")
             end = self._int(0, horizon, f"end[{op.id}]")
             ways = [

@@ -128,6 +128,10 @@ class Operation:
     def __post_init__(self) -> None:
         _freeze(self, "options", "zones", "guard")
 
+    def __str__(self) -> str:
+        guard = " and ".join(map(str, self.guard)) or "always"
+        return f"operation {self.id} (present when {guard})"
+
 
 @dataclass(frozen=True)
 class Precedence:

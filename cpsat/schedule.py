@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
 
-from cpsat.model import AfterOneOf, Agent, Forbidden, Precedence, Span
+from cpsat.model import AfterOneOf, Agent, Forbidden, Operation, Precedence, Span
 
 
 class SolveStatus(StrEnum):
@@ -77,7 +77,7 @@ class ObjectiveResult:
     bound: float | None
 
 
-Conflict = Precedence | AfterOneOf | Span | Forbidden
+Conflict = Operation | Precedence | AfterOneOf | Span | Forbidden
 
 
 @dataclass(frozen=True)
@@ -113,8 +113,8 @@ class Schedule:
     objectives
         One result per objective of the model, in lexicographic order.
     conflict
-        When infeasible: model items (precedences, after-one-of rules, spans,
-        forbidden combinations) that cannot all hold together.
+        When infeasible: model items (guarded operations, precedences, after-one-of
+        rules, spans, forbidden combinations) that cannot all hold together.
     seed, workers, time_limit
         The solver settings used.
     """

@@ -447,12 +447,26 @@ def _explain(model: SchedulingModel, budget: _Budget, seed: int, log: bool) -> t
 
     Every relaxable item gets an enforcement literal, assumed true. CP-SAT returns a
     sufficient set of them for infeasibility; each item of that set is then dropped in
-    turn, and stays dropped when the rest is still infeasible. Assumptions need a
-    single worker.
+    turn, and stays dropped when the rest is still infeasible. The presence rules of
+    guarded operations are relaxed only when the other items cannot explain the
+    infeasibility, since there are many of them and they are rarely the cause.
     """
-    builder = Builder(model, explain=True)
+    for relax_guards in (False, True):
+        if budget.exhausted:
+            return ()
+        builder = Builder(model, explain=True, relax_guards=relax_guards)
+        core = _core(builder, budget, seed, log)
+        if core:
+            return core
+    return ()
+
+
+def _core(builder: Builder, budget: _Budget, seed: int, log: bool) -> tuple[Item, ...]:
+    """A small set of the builder's relaxable items that are infeasible together.
+
+    Empty when relaxing all of them leaves the model infeasible, or time runs out.
+    """
     items = {var.index: (position, item) for position, (var, item) in enumerate(builder.enforcers)}
-    core = [var.index for var, _ in builder.enforcers]
 
     def infeasible(indices: list[int]) -> list[int] | None:
         """The sufficient subset of ``indices`` if they are infeasible together."""
@@ -467,12 +481,9 @@ def _explain(model: SchedulingModel, budget: _Budget, seed: int, log: bool) -> t
             return None
         return sorted(solver.sufficient_assumptions_for_infeasibility())
 
-    if budget.exhausted:
+    core = infeasible(sorted(items))
+    if not core:
         return ()
-    found = infeasible(core)
-    if found is None:
-        return ()
-    core = found
     for index in list(core):
         if budget.exhausted:
             break
