@@ -63,9 +63,14 @@ def main() -> None:
     for name in ("table", "shelf", "chair", "console"):
         task = load_task(ROOT / "tasks" / f"{name}.yaml")
         design = derive_designs(task).designs[0]
-        r = recipe if name == "shelf" else enumerate_recipes(task, design, limit=1).recipes[0]
-        res, wall = run(name, r, args.time_limit)
-        s = res.schedule
+        # The first recipe (by id) with a schedule: some are infeasible under mating.
+        candidates = [recipe] if name == "shelf" else list(enumerate_recipes(task, design, limit=20).recipes)
+        for r in candidates:
+            res, wall = run(name, r, args.time_limit)
+            s = res.schedule
+            if s.makespan is not None:
+                break
+            print(f"{name}: recipe {r.id}: {s.status} ({'; '.join(map(str, s.conflict))[:200]})", flush=True)
         print(
             f"{name}: recipe {r.id}: {s.status} makespan {s.makespan:.1f} s (bound {s.lower_bound:.1f}) vs sequential "
             f"{res.sequential:.1f} s: {res.sequential / s.makespan:.2f}x; wall {wall:.1f} s",

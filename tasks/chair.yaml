@@ -112,12 +112,15 @@ configurations:
       corner_nw: {bracket: T, slot: corner}
       corner_sw: {bracket: CL, slot: corner}
       corner_se: {bracket: CR, slot: corner}
+  # The back slides up into the CB corner slots along one wall of each L (its local +y
+  # runs up the uprights), not along the diagonal: two corners on one rail can only be
+  # entered together that way.
   - name: back
     component: panel_6_75x2_5
     recurrence: 1
     attach:
-      corner_nw: {bracket: CB, slot: corner}
-      corner_ne: {bracket: CB, slot: corner}
+      corner_nw: {bracket: CB, slot: corner, insertion: [0, 1, 0]}
+      corner_ne: {bracket: CB, slot: corner, insertion: [0, 1, 0]}
   - name: front_leg
     component: dowel_6in
     recurrence: 2
