@@ -34,6 +34,17 @@ def run(name, recipe, time_limit):
     return res, wall
 
 
+def panel_hosted(design):
+    """Every bracket on the first panel it joins (the chair's back elbows on the rail),
+    else on its dowel: the shelf-like way to build, whose moves can all be made."""
+    hosts = {}
+    for b, t in design.brackets:
+        joined = sorted({c.component for c in design.joined(b)})
+        panels = [c for c in joined if design.kind_of(c).startswith("panel")]
+        hosts[b] = "R" if t == "CB" else (panels[0] if panels else joined[0])
+    return build_recipe(design, hosts)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--time-limit", type=float, default=10.0)
@@ -63,14 +74,12 @@ def main() -> None:
     for name in ("table", "shelf", "chair", "console"):
         task = load_task(ROOT / "tasks" / f"{name}.yaml")
         design = derive_designs(task).designs[0]
-        # The first recipe (by id) with a schedule: some are infeasible under mating.
-        candidates = [recipe] if name == "shelf" else list(enumerate_recipes(task, design, limit=20).recipes)
-        for r in candidates:
-            res, wall = run(name, r, args.time_limit)
-            s = res.schedule
-            if s.makespan is not None:
-                break
-            print(f"{name}: recipe {r.id}: {s.status} ({'; '.join(map(str, s.conflict))[:200]})", flush=True)
+        r = panel_hosted(design) if name != "table" else enumerate_recipes(task, design, limit=1).recipes[0]
+        res, wall = run(name, r, args.time_limit)
+        s = res.schedule
+        if s.makespan is None:
+            print(f"{name}: recipe {r.id}: {s.status}; conflict: {'; '.join(map(str, s.conflict))[:300]}", flush=True)
+            continue
         print(
             f"{name}: recipe {r.id}: {s.status} makespan {s.makespan:.1f} s (bound {s.lower_bound:.1f}) vs sequential "
             f"{res.sequential:.1f} s: {res.sequential / s.makespan:.2f}x; wall {wall:.1f} s",
