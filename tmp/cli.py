@@ -395,7 +395,7 @@ def _recipe_and_ops(
     anchor = getattr(args, "anchor", None)
     if anchor is not None and anchor not in {e.id for e in recipe.elements}:
         raise _BadFlag(f"--anchor: {anchor!r} is not an element of recipe {recipe.id}")
-    return task, design, recipe, om
+    return task, design, recipe, om, scene
 
 
 class _BadFlag(TmpError):
@@ -409,7 +409,7 @@ def _cmd_graph(args: argparse.Namespace, progress: Progress) -> int:
     loaded = _recipe_and_ops(args, progress)
     if loaded is None:
         return EXIT_UNSOLVED
-    _task, _design, recipe, om = loaded
+    _task, _design, recipe, om, _scene = loaded
     g = pg.planning_graph(om, args.anchor)
     fmt = args.format
     if fmt is None:
@@ -446,7 +446,7 @@ def _cmd_plans(args: argparse.Namespace, progress: Progress) -> int:
     loaded = _recipe_and_ops(args, progress)
     if loaded is None:
         return EXIT_UNSOLVED
-    _task, _design, recipe, om = loaded
+    _task, _design, recipe, om, _scene = loaded
     g = pg.planning_graph(om, args.anchor)
     count = pg.count_plans(g)
     number = f"{int(count.value)}" if count.exact else f"about {count.value:.3g}"
@@ -463,10 +463,7 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
     loaded = _recipe_and_ops(args, progress)
     if loaded is None:
         return EXIT_UNSOLVED
-    task, design, recipe, _om = loaded
-    from tmp.pipeline import load_scene_or_default
-
-    scene = load_scene_or_default(args.scene)
+    task, design, recipe, _om, scene = loaded
     progress.say(f"{task.name}: scheduling recipe {recipe.id} (time limit {args.time_limit})")
     result = schedule_recipe(task, design, recipe, scene, args.time_limit, args.workers, args.seed)
     sched = result.schedule
@@ -511,6 +508,11 @@ def _print_schedule(task: Any, recipe: Any, result: Any) -> None:
         f"gap {100 * (s.gap or 0):.1f} %; sequential lead time {result.sequential:.1f} s"
     )
     print(f"  anchor {s.choice('anchor')}; {len(s.operations)} operations")
+    _print_agents(s)
+
+
+def _print_agents(s: Any) -> None:
+    """Each agent's busy and idle time in a schedule."""
     for a in s.agents:
         busy = sum(op.end - op.start for op in s.operations if a.name in op.agents)
         print(f"  {a.name:10s} ({a.kind}) busy {busy:7.1f} s, idle {s.makespan - busy:7.1f} s")
@@ -613,9 +615,7 @@ def _print_ranking(ranking: Any) -> None:
             f"  makespan {s.makespan:.1f} s, bound {s.lower_bound:.1f} s, gap {100 * (s.gap or 0):.1f} % ({s.status}); "
             f"sequential lead time {sequential_time(s):.1f} s"
         )
-        for a in s.agents:
-            busy = sum(op.end - op.start for op in s.operations if a.name in op.agents)
-            print(f"  {a.name:10s} ({a.kind}) busy {busy:7.1f} s, idle {s.makespan - busy:7.1f} s")
+        _print_agents(s)
 
 
 if __name__ == "__main__":
