@@ -446,8 +446,8 @@ def _explain(model: SchedulingModel, budget: _Budget, seed: int, log: bool) -> t
     """Model items that cannot all hold: an assumption core, shrunk while time allows.
 
     Every relaxable item gets an enforcement literal, assumed true. CP-SAT returns a
-    sufficient set of them for infeasibility; each item of that set is then dropped in
-    turn, and stays dropped when the rest is still infeasible. The presence rules of
+    sufficient set of them for infeasibility; chunks of that set are then dropped while
+    the rest stays infeasible, down to single items if time allows. The presence rules of
     guarded operations are relaxed only when the other items cannot explain the
     infeasibility, since there are many of them and they are rarely the cause.
     """
@@ -484,14 +484,24 @@ def _core(builder: Builder, budget: _Budget, seed: int, log: bool) -> tuple[Item
     core = infeasible(sorted(items))
     if not core:
         return ()
-    for index in list(core):
-        if budget.exhausted:
+    # Drop chunks of the core, halving the chunk when none can go: a few solves remove
+    # most of a large core, and chunks of one leave a core from which nothing can go.
+    size = max(1, len(core) // 2)
+    while not budget.exhausted:
+        dropped = False
+        start = 0
+        while start < len(core) and not budget.exhausted:
+            chunk = set(core[start : start + size])
+            rest = [i for i in core if i not in chunk]
+            smaller = infeasible(rest) if rest else None
+            if smaller is None:
+                start += size
+            else:
+                core, dropped = smaller, True
+        if size == 1 and not dropped:
             break
-        if index not in core:
-            continue
-        smaller = infeasible([i for i in core if i != index])
-        if smaller is not None:
-            core = smaller
+        if not dropped:
+            size = max(1, size // 2)
     return tuple(item for _, item in sorted(items[i] for i in core))
 
 
