@@ -1,6 +1,7 @@
 """Scheduling figures for BENCHMARKS.md (the scheduler issue).
 
 Usage: .venv/bin/python benchmarks/bench_schedule.py [--time-limit S] [--skip-table]
+       [--workers N] [--nondeterministic]
 
 1. Every table recipe scheduled on its own, default settings (deterministic, one
    worker, seed 0): status, makespan, bound, wall time, and the totals.
@@ -24,11 +25,13 @@ from tmp.scene import load_scene
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def run(name, recipe, time_limit):
+def run(name, recipe, time_limit, workers=1, deterministic=True):
     task = load_task(ROOT / "tasks" / f"{name}.yaml")
     design = derive_designs(task).designs[0]
     t0 = time.perf_counter()
-    res = schedule_recipe(task, design, recipe, load_scene(), time_limit=time_limit)
+    res = schedule_recipe(
+        task, design, recipe, load_scene(), time_limit=time_limit, workers=workers, deterministic=deterministic
+    )
     wall = time.perf_counter() - t0
     assert not res.violations, res.violations
     return res, wall
@@ -49,13 +52,16 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--time-limit", type=float, default=10.0)
     ap.add_argument("--skip-table", action="store_true")
+    ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--nondeterministic", action="store_true", help="CP-SAT's parallel portfolio")
     args = ap.parse_args()
+    opts = {"workers": args.workers, "deterministic": not args.nondeterministic}
     table = load_task(ROOT / "tasks" / "table.yaml")
     tdesign = derive_designs(table).designs[0]
     if not args.skip_table:
         total, proven = 0.0, 0
         for r in enumerate_recipes(table, tdesign, limit=0).recipes:
-            res, wall = run("table", r, args.time_limit)
+            res, wall = run("table", r, args.time_limit, **opts)
             s = res.schedule
             total += wall
             proven += str(s.status) == "optimal"
@@ -68,14 +74,14 @@ def main() -> None:
         joined = {c.component for c in sdesign.joined(b)}
         hosts[b] = "P_top" if t == "T" else "P_low" if t == "S90" else next(iter(joined))
     recipe = build_recipe(sdesign, hosts)
-    res, wall = run("shelf", recipe, args.time_limit)
+    res, wall = run("shelf", recipe, args.time_limit, **opts)
     s = res.schedule
     print(f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan:.1f} bound {s.lower_bound:.1f} wall {wall:.1f} s", flush=True)
     for name in ("table", "shelf", "chair", "console"):
         task = load_task(ROOT / "tasks" / f"{name}.yaml")
         design = derive_designs(task).designs[0]
         r = panel_hosted(design) if name != "table" else enumerate_recipes(task, design, limit=1).recipes[0]
-        res, wall = run(name, r, args.time_limit)
+        res, wall = run(name, r, args.time_limit, **opts)
         s = res.schedule
         if s.makespan is None:
             print(f"{name}: recipe {r.id}: {s.status}; conflict: {'; '.join(map(str, s.conflict))[:300]}", flush=True)

@@ -19,6 +19,10 @@ from tmp.io import dumps_json
 from tmp.progress import Progress
 
 EXIT_OK, EXIT_UNSOLVED, EXIT_INPUT = 0, 1, 2
+NONDET_HELP = (
+    "CP-SAT's parallel portfolio with a wall-clock limit: proves more, faster, with "
+    "--workers 2 or more, but runs are not reproducible"
+)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -114,6 +118,7 @@ def _parser() -> _Parser:
     )
     s.add_argument("--workers", type=_positive, default=1, metavar="N")
     s.add_argument("--seed", type=_nonnegative, default=0, metavar="N")
+    s.add_argument("--nondeterministic", action="store_true", help=NONDET_HELP)
     s.add_argument("--json", action="store_true")
     s.add_argument("--gantt", metavar="FILE", help="write the Gantt chart (.png or .svg)")
     s.add_argument("--design", type=_positive, default=None, metavar="N")
@@ -140,6 +145,7 @@ def _parser() -> _Parser:
     )
     v.add_argument("--workers", type=_positive, default=1, metavar="N")
     v.add_argument("--seed", type=_nonnegative, default=0, metavar="N")
+    v.add_argument("--nondeterministic", action="store_true", help=NONDET_HELP)
     v.add_argument(
         "--method",
         choices=("enumerate", "choose"),
@@ -471,7 +477,16 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
         return EXIT_UNSOLVED
     task, design, recipe, _om, scene = loaded
     progress.say(f"{task.name}: scheduling recipe {recipe.id} (time limit {args.time_limit})")
-    result = schedule_recipe(task, design, recipe, scene, args.time_limit, args.workers, args.seed)
+    result = schedule_recipe(
+        task,
+        design,
+        recipe,
+        scene,
+        args.time_limit,
+        args.workers,
+        args.seed,
+        not args.nondeterministic,
+    )
     sched = result.schedule
     progress.say(
         f"{task.name}: {sched.status}, makespan {sched.makespan}, bound {sched.lower_bound}"
@@ -556,11 +571,13 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         progress=progress.say,
         method=args.method,
         sample=args.sample,
+        deterministic=not args.nondeterministic,
     )
     settings = {
         "time_limit": args.time_limit,
         "workers": args.workers,
         "seed": args.seed,
+        "deterministic": not args.nondeterministic,
         "scene": scene.name,
         "objective": args.objective,
     }

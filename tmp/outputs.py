@@ -58,7 +58,12 @@ def plan_document(plan: Plan) -> dict[str, Any]:
     after = waits_for(om, s)
     zones = {op.id: list(op.zones) for op in om.model.operations}
     spot_of = assign_spots(
-        [(span.id[len("spot:") :], span.start, span.end) for span in s.spans if span.id.startswith("spot:")], om.spots
+        [
+            (span.id[len("spot:") :], span.start, span.end)
+            for span in s.spans
+            if span.id.startswith("spot:")
+        ],
+        om.spots,
     )
     assert s.makespan is not None
     operations = []
@@ -120,9 +125,14 @@ def plans_document(ranking: Ranking, settings: dict[str, Any]) -> dict[str, Any]
 
 def with_spots(om: OperationsModel, schedule: Schedule) -> Schedule:
     """The schedule with each build-spot span on a concrete spot (for Gantt charts)."""
-    spans = [(sp.id[len("spot:") :], sp.start, sp.end) for sp in schedule.spans if sp.id.startswith("spot:")]
+    spans = [
+        (sp.id[len("spot:") :], sp.start, sp.end)
+        for sp in schedule.spans
+        if sp.id.startswith("spot:")
+    ]
     spot_of = assign_spots(spans, om.spots)
     renamed = tuple(
-        replace(sp, resource=spot_of[sp.id[len("spot:") :]]) if sp.id.startswith("spot:") else sp for sp in schedule.spans
+        replace(sp, resource=spot_of[sp.id[len("spot:") :]]) if sp.id.startswith("spot:") else sp
+        for sp in schedule.spans
     )
     return replace(schedule, spans=renamed)

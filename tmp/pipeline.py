@@ -9,15 +9,15 @@ from __future__ import annotations
 
 import io
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 from asp.design import Design, derive_designs
 from asp.recipes import Recipe, build_recipe, enumerate_recipes
 from asp.task import Task, load_task
-from cpsat import Schedule, SolveStatus, plot_gantt, solve, validate
+from cpsat import Schedule, SolveStatus, plot_gantt, validate
 from tmp.errors import TmpError
-from tmp.operations import OperationsModel, build_operations, human_idle_bound
+from tmp.operations import OperationsModel
 from tmp.scene import DEFAULT_SCENE, Scene, load_scene
 
 RECIPE_SEARCH_LIMIT = 200_000
@@ -123,11 +123,14 @@ def schedule_recipe(
     time_limit: float = 10.0,
     workers: int = 1,
     seed: int = 0,
+    deterministic: bool = True,
 ) -> Scheduled:
-    """Build the operations model of one recipe, solve it, and validate the result."""
-    om = build_operations(task, design, scene, recipe)
-    om = replace(om, model=replace(om.model, known_lower_bound=human_idle_bound(om)))
-    schedule = solve(om.model, time_limit=time_limit, workers=workers, seed=seed)
+    """Schedule one recipe (tmp.plans.schedule_one) and validate the result."""
+    from tmp.plans import schedule_one
+
+    om, schedule = schedule_one(
+        task, design, scene, recipe, time_limit, workers, seed, deterministic
+    )
     violations: tuple[str, ...] = ()
     sequential = 0.0
     if schedule.status in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE):

@@ -31,7 +31,7 @@ from asp.recipes import (
 )
 from asp.strategies import act, automorphisms, strategy_id
 from asp.task import Task
-from cpsat import Forbidden, Guard, Schedule, solve, validate
+from cpsat import Forbidden, Guard, Schedule, SolveStatus, solve, validate
 from tmp.operations import OperationsModel, build_operations, human_idle_bound
 from tmp.scene import Scene
 
@@ -81,16 +81,69 @@ def _with_bound(om: OperationsModel) -> OperationsModel:
 
 
 def schedule_one(
-    task: Task, design: Design, scene: Scene, recipe: Recipe, time_limit: float, workers: int, seed: int
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipe: Recipe,
+    time_limit: float,
+    workers: int,
+    seed: int,
+    deterministic: bool = True,
 ) -> tuple[OperationsModel, Schedule]:
-    """The operations model of one recipe and its schedule, validated."""
-    om = _with_bound(build_operations(task, design, scene, recipe))
-    s = solve(om.model, time_limit=time_limit, workers=workers, seed=seed)
-    if s.status.has_solution:
-        problems = validate(om.model, s)
-        if problems:
-            raise AssertionError(f"the schedule of {recipe.id} breaks its model: {problems[:3]}")
-    return om, s
+    """The best schedule of one recipe, validated: branch and bound over the anchor.
+
+    Each anchor gives a smaller model with its own proven bound (human_idle_bound);
+    anchors are solved from the lowest bound up, each with the whole ``time_limit``,
+    and one whose bound is no better than the best makespan found is pruned. The
+    result is optimal when every anchor was solved to optimality (or proven
+    infeasible) or pruned; its bound is the least of what was proven per anchor.
+    """
+    anchors = [e.id for e in recipe.elements]
+    models = {
+        a: _with_bound(build_operations(task, design, scene, recipe, anchors=(a,))) for a in anchors
+    }
+    order = sorted(anchors, key=lambda a: (models[a].model.known_lower_bound, a))
+    best: tuple[OperationsModel, Schedule] | None = None
+    proven: list[float] = []
+    closed = True
+    for a in order:
+        om = models[a]
+        bound = om.model.known_lower_bound
+        if best is not None and best[1].makespan is not None and bound >= best[1].makespan - 1e-9:
+            proven.append(bound)
+            continue
+        s = solve(
+            om.model,
+            time_limit=time_limit,
+            workers=workers,
+            seed=seed,
+            deterministic=deterministic,
+            explain=False,
+        )
+        closed &= s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE)
+        if s.status == SolveStatus.INFEASIBLE:
+            continue
+        proven.append(s.lower_bound if s.status.has_solution else bound)
+        if s.status.has_solution:
+            problems = validate(om.model, s)
+            if problems:
+                raise AssertionError(
+                    f"the schedule of {recipe.id} breaks its model: {problems[:3]}"
+                )
+            if best is None or s.makespan < best[1].makespan:
+                best = (om, s)
+    if best is None:
+        # No anchor has a schedule: say why with the whole model's conflict.
+        om = _with_bound(build_operations(task, design, scene, recipe))
+        return om, solve(
+            om.model, time_limit=time_limit, workers=workers, seed=seed, deterministic=deterministic
+        )
+    om, s = best
+    assert s.makespan is not None
+    bound = min([*proven, s.makespan])
+    status = SolveStatus.OPTIMAL if closed or bound >= s.makespan - 1e-9 else SolveStatus.FEASIBLE
+    gap = (s.makespan - bound) / s.makespan if s.makespan else 0.0
+    return om, replace(s, status=status, lower_bound=bound, gap=gap)
 
 
 def rank(
@@ -105,6 +158,7 @@ def rank(
     progress: Callable[[str], None] | None = None,
     method: str | None = None,
     sample: int = 0,
+    deterministic: bool = True,
 ) -> Ranking:
     """The ``top`` best plans, one per strategy (module docstring).
 
@@ -121,22 +175,43 @@ def rank(
         if not few:
             first = enumerate_recipes(task, design, rules, limit=0)
         return _rank_enumerated(
-            task, design, scene, first.recipes, top, time_limit, workers, seed, say, first.distinct
+            task,
+            design,
+            scene,
+            first.recipes,
+            top,
+            time_limit,
+            workers,
+            seed,
+            say,
+            first.distinct,
+            deterministic,
         )
     return _rank_chosen(
-        task, design, scene, rules, top, time_limit, workers, seed, say, first, sample
+        task,
+        design,
+        scene,
+        rules,
+        top,
+        time_limit,
+        workers,
+        seed,
+        say,
+        first,
+        sample,
+        deterministic,
     )
 
 
 def _rank_enumerated(
-    task, design, scene, recipes, top, time_limit, workers, seed, say, strategies
+    task, design, scene, recipes, top, time_limit, workers, seed, say, strategies, deterministic
 ) -> Ranking:
     group = automorphisms(design)
     best: dict[str, tuple[OperationsModel, Schedule, Recipe]] = {}
     members: dict[str, int] = {}
     makespans = []
     for i, r in enumerate(recipes, 1):
-        om, s = schedule_one(task, design, scene, r, time_limit, workers, seed)
+        om, s = schedule_one(task, design, scene, r, time_limit, workers, seed, deterministic)
         say(f"{task.name}: recipe {i}/{len(recipes)} {r.id}: {s.status}, makespan {s.makespan}")
         if not s.status.has_solution:
             continue
@@ -169,7 +244,7 @@ def _rank_enumerated(
 
 
 def _rank_chosen(
-    task, design, scene, rules, top, time_limit, workers, seed, say, first, sample
+    task, design, scene, rules, top, time_limit, workers, seed, say, first, sample, deterministic
 ) -> Ranking:
     group = automorphisms(design)
     domains = host_domains(task, design, rules) if rules or task.parts_mode == "manual" else None
@@ -184,7 +259,9 @@ def _rank_chosen(
         model = replace(
             base.model, forbidden=(*base.model.forbidden, *cuts), known_lower_bound=bound
         )
-        s = solve(model, time_limit=time_limit, workers=workers, seed=seed)
+        s = solve(
+            model, time_limit=time_limit, workers=workers, seed=seed, deterministic=deterministic
+        )
         solved += 1
         if not s.status.has_solution:
             break
@@ -245,7 +322,7 @@ def _rank_chosen(
                 ok, _core = check_recipe(task, design, rules, hosts)
                 if not ok:
                     continue
-            _om, s2 = schedule_one(task, design, scene, r, time_limit, workers, seed)
+            _om, s2 = schedule_one(task, design, scene, r, time_limit, workers, seed, deterministic)
             solved += 1
             if s2.status.has_solution:
                 makespans.append(s2.makespan)
