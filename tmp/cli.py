@@ -80,7 +80,9 @@ def _parser() -> _Parser:
     g = sub.add_parser("graph", parents=[common], help="the planning graph of a recipe")
     g.add_argument("task", metavar="TASK")
     g.add_argument(
-        "--recipe", metavar="ID", help="a recipe id, or hosts BRACKET=HOST,... (default: the first)"
+        "--recipe",
+        metavar="ID",
+        help="a recipe id, or hosts BRACKET=HOST,... (default: the first found)",
     )
     g.add_argument(
         "--anchor", metavar="ELEMENT", help="the element built in place (default: most brackets)"

@@ -59,7 +59,8 @@ def load_design(
 
 def find_recipe(task: Task, design: Design, spec: str | None) -> Recipe:
     """The recipe named by ``spec``: an id from ``coassembly recipes`` or a host list
-    ``BRACKET=HOST,...`` (every bracket once); the first recipe by id when None.
+    ``BRACKET=HOST,...`` (every bracket once); when None, the first recipe clingo
+    finds (the same on every run).
 
     Raises
     ------
@@ -73,18 +74,21 @@ def find_recipe(task: Task, design: Design, spec: str | None) -> Recipe:
             hosts[bracket.strip()] = host.strip()
         brackets = {b for b, _t in design.brackets}
         if set(hosts) != brackets:
-            missing = sorted(brackets - set(hosts))
-            unknown = sorted(set(hosts) - brackets)
-            raise RecipeNotFound(
-                f"--recipe: {'missing ' + ', '.join(missing) if missing else ''}{'; ' if missing and unknown else ''}{'unknown ' + ', '.join(unknown) if unknown else ''}"
-            )
+            problems = []
+            if brackets - set(hosts):
+                problems.append("missing " + ", ".join(sorted(brackets - set(hosts))))
+            if set(hosts) - brackets:
+                problems.append("unknown " + ", ".join(sorted(set(hosts) - brackets)))
+            raise RecipeNotFound("--recipe: " + "; ".join(problems))
         for b, h in hosts.items():
             if h not in {c.component for c in design.joined(b)}:
                 raise RecipeNotFound(f"--recipe: {b} does not join {h!r}")
         return build_recipe(design, hosts)
     result = enumerate_recipes(task, design, limit=RECIPE_SEARCH_LIMIT if spec else 1)
     if spec is None:
-        return min(result.recipes, key=lambda r: r.id) if result.recipes else _no_recipe()
+        if not result.recipes:
+            raise NoDesign(result.reason or "the task has no recipe")
+        return result.recipes[0]
     for r in result.recipes:
         if r.id == spec:
             return r
@@ -94,10 +98,6 @@ def find_recipe(task: Task, design: Design, spec: str | None) -> Recipe:
         else ""
     )
     raise RecipeNotFound(f"--recipe: no recipe {spec!r} in {task.path}{more}")
-
-
-def _no_recipe() -> Recipe:
-    raise NoDesign("the task has no recipe")
 
 
 def load_scene_or_default(path: str | Path | None) -> Scene:

@@ -66,8 +66,10 @@ def test_bad_flags_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["solve", str(TINY), "--time-limit", "-1"]) == 2
     assert main(["solve", str(TINY), "--rules", "missing.lp", "-q"]) == 2
     assert main(["schedule", str(TINY), "--recipe", "rdeadbeef00", "-q"]) == 2
+    assert main(["schedule", str(TINY), "--recipe", "T1=plate,X9=rod_a", "-q"]) == 2
     err = capsys.readouterr().err
     assert "--top" in err and "--time-limit" in err and "missing.lp" in err and "rdeadbeef00" in err
+    assert "missing F1, T2; unknown X9" in err
 
 
 def test_interrupted_write_leaves_no_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
