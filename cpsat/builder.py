@@ -316,12 +316,16 @@ class Builder:
             )
 
     def _precedences(self) -> None:
-        """A guarded precedence between present operations holds, with its lag."""
+        """A guarded precedence between present operations holds, with its lag (and max lag)."""
         for i, prec in enumerate(self.model.precedences):
             before, after = self.ops[prec.before], self.ops[prec.after]
             lits = [self.literal(g) for g in prec.guard] + [before.present, after.present]
             lits += self._enforcer(prec, f"precedence {i}")
             self.cp.add(after.start >= before.end + self.length(prec.lag)).only_enforce_if(lits)
+            if prec.max_lag is not None:
+                self.cp.add(after.start <= before.end + self.length(prec.max_lag)).only_enforce_if(
+                    lits
+                )
 
     def _after_one_of(self) -> None:
         """A bound after-one-of operation follows at least one present candidate."""
@@ -476,5 +480,6 @@ def _grain(model: SchedulingModel) -> int:
     """The greatest common divisor of every duration and lag in ticks (at least 1)."""
     lengths = [to_ticks(o.seconds) for op in model.operations for o in op.options]
     lengths += [to_ticks(p.lag) for p in model.precedences]
+    lengths += [to_ticks(p.max_lag) for p in model.precedences if p.max_lag is not None]
     lengths += [to_ticks(r.lag) for r in model.after_one_of]
     return math.gcd(*lengths) or 1

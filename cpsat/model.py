@@ -135,7 +135,9 @@ class Operation:
 
 @dataclass(frozen=True)
 class Precedence:
-    """``after`` starts at least ``lag`` seconds after ``before`` ends.
+    """``after`` starts at least ``lag`` seconds after ``before`` ends, and, with a
+    ``max_lag``, at most that many seconds after (``max_lag=0``: right away, as a robot
+    holding what it has just placed).
 
     It binds when both operations are present and every ``guard`` literal holds.
     """
@@ -145,6 +147,7 @@ class Precedence:
     guard: tuple[Guard, ...] = ()
     lag: float = 0.0
     reason: str = ""
+    max_lag: float | None = None
 
     def __post_init__(self) -> None:
         _freeze(self, "guard")
@@ -484,6 +487,10 @@ class _Checker:
             if prec.before == prec.after:
                 raise ModelError(f"{where}: an operation cannot precede itself")
             self._seconds(where, prec.lag)
+            if prec.max_lag is not None:
+                self._seconds(where, prec.max_lag)
+                if prec.max_lag < prec.lag:
+                    raise ModelError(f"{where}: max_lag {prec.max_lag} is below lag {prec.lag}")
             self._guards(where, prec.guard)
         for i, rule in enumerate(self.model.after_one_of):
             where = f"after-one-of {i} ({rule.op})"

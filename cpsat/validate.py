@@ -248,7 +248,7 @@ class _Validation:
                 )
 
     def _precedences(self) -> None:
-        """Every binding precedence holds with its lag."""
+        """Every binding precedence holds with its lag and its max lag."""
         for prec in self.model.precedences:
             a, b = self.times.get(prec.before), self.times.get(prec.after)
             if a is None or b is None or not all(map(self.holds, prec.guard)):
@@ -257,6 +257,11 @@ class _Validation:
                 self.fail(
                     f"{prec}: {prec.after!r} starts at {b.start:g} s, before "
                     f"{prec.before!r} ends at {a.end:g} s plus lag {prec.lag:g} s"
+                )
+            if prec.max_lag is not None and b.start > a.end + prec.max_lag + _EPS:
+                self.fail(
+                    f"{prec}: {prec.after!r} starts at {b.start:g} s, more than "
+                    f"{prec.max_lag:g} s after {prec.before!r} ends at {a.end:g} s"
                 )
 
     def _after_one_of(self) -> None:

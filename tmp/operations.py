@@ -457,7 +457,10 @@ def build_operations(
                 ),
             )
             prec.append(
-                Precedence(move, f"hold:{e}", reason=f"the robot holds {e} after moving it")
+                # The robot does not let go between placing the element and holding it.
+                Precedence(
+                    move, f"hold:{e}", reason=f"the robot holds {e} as it places it", max_lag=0.0
+                )
             )
 
     def literal(p: str, e: str) -> Guard:

@@ -68,9 +68,16 @@ def shelf_model() -> ObjectModel:
     t_mouth = up_bottom + DOWEL_6IN.length - SOCKET
     low = ("shelf", PANEL_6X8, translation(0.0, 0.0, s90_mouth + SLOT_MID))
     top = ("top", PANEL_6X8, translation(0.0, 0.0, t_mouth + SLOT_MID))
-    bill = ((DOWEL_6IN, 8), (PANEL_6X8, 2), (HRC_BRACKETS["T"], 4), (HRC_BRACKETS["F"], 4),
-            (HRC_BRACKETS["S90"], 4))
-    return ObjectModel("shelf", bill, (top, *_dowels("upper", up_bottom), low, *_dowels("lower", low_bottom)))
+    bill = (
+        (DOWEL_6IN, 8),
+        (PANEL_6X8, 2),
+        (HRC_BRACKETS["T"], 4),
+        (HRC_BRACKETS["F"], 4),
+        (HRC_BRACKETS["S90"], 4),
+    )
+    return ObjectModel(
+        "shelf", bill, (top, *_dowels("upper", up_bottom), low, *_dowels("lower", low_bottom))
+    )
 
 
 OBJECTS = {"table": table_model(), "shelf": shelf_model()}

@@ -121,12 +121,21 @@ BAD = [
 def test_bad_fields_are_named(doc, path, value, message):
     d = copy.deepcopy(doc)
     _set(d, path, value)
-    with pytest.raises(SceneFileError, match=message.replace("[", r"\[").replace("]", r"\]")) as info:
+    with pytest.raises(
+        SceneFileError, match=message.replace("[", r"\[").replace("]", r"\]")
+    ) as info:
         workcell_from_document(d, "cell.yaml")
     assert str(info.value).startswith("cell.yaml: ")
 
 
 def test_fixtures_include_tables_cradles_and_pedestal(cell):
     names = [b.name for b in cell.fixtures()]
-    assert names == ["robot_table", "storage_table", "workstation", "spot_1_cradle", "spot_2_cradle",
-                     "spot_3_cradle", "object_pedestal"]
+    assert names == [
+        "robot_table",
+        "storage_table",
+        "workstation",
+        "spot_1_cradle",
+        "spot_2_cradle",
+        "spot_3_cradle",
+        "object_pedestal",
+    ]

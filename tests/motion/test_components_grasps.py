@@ -41,8 +41,10 @@ def test_attach_points_of_a_dowel():
     assert top.position == pytest.approx((0, 0, 0.0762))
 
 
-@pytest.mark.parametrize(("name", "sx", "sy"), [("corner_ne", 1, 1), ("corner_nw", -1, 1),
-                                                ("corner_sw", -1, -1), ("corner_se", 1, -1)])
+@pytest.mark.parametrize(
+    ("name", "sx", "sy"),
+    [("corner_ne", 1, 1), ("corner_nw", -1, 1), ("corner_sw", -1, -1), ("corner_se", 1, -1)],
+)
 def test_attach_points_of_a_panel(name, sx, sy):
     p = PANEL_6X8.attach_point(name)
     assert p.position == pytest.approx((sx * 0.1016, sy * 0.0762, 0.0))
@@ -51,33 +53,48 @@ def test_attach_points_of_a_panel(name, sx, sy):
 
 def test_component_from_plain_matches_the_constructors():
     size = list(DOWEL_6IN.size)
-    assert component_from_plain("dowel_6in", "dowel", {"length": size[2], "diameter": size[0]}) == DOWEL_6IN
+    assert (
+        component_from_plain("dowel_6in", "dowel", {"length": size[2], "diameter": size[0]})
+        == DOWEL_6IN
+    )
     assert component_from_plain("panel_6x8", "panel", {"size": list(PANEL_6X8.size)}) == PANEL_6X8
     t = component_from_plain("T", "bracket", {"size": list(HRC_BRACKETS["T"].size)})
     assert t == HRC_BRACKETS["T"]
 
 
 def test_component_from_plain_takes_attach_points():
-    spec = component_from_plain("rail", "dowel", {"length": 0.17, "diameter": 0.0127, "attach_points": {
-        "left": {"position": [0, 0, -0.085], "insertion": [0, 0, -2]}}})
+    spec = component_from_plain(
+        "rail",
+        "dowel",
+        {
+            "length": 0.17,
+            "diameter": 0.0127,
+            "attach_points": {"left": {"position": [0, 0, -0.085], "insertion": [0, 0, -2]}},
+        },
+    )
     assert spec.attach_point("left").insertion == (0.0, 0.0, -1.0)
     assert [p.name for p in spec.attach_points] == ["bottom", "top", "left"]
 
 
-@pytest.mark.parametrize(("shape", "dims", "message"), [
-    ("dowel", {"length": 0.15}, "diameter"),
-    ("dowel", {"length": -1, "diameter": 0.01}, "length must be a positive"),
-    ("panel", {"size": [0.1, 0.2, 0.003]}, "x must be the long side"),
-    ("panel", {"size": [0.2, 0.1]}, "three positive"),
-    ("sphere", {}, "unknown shape"),
-])
+@pytest.mark.parametrize(
+    ("shape", "dims", "message"),
+    [
+        ("dowel", {"length": 0.15}, "diameter"),
+        ("dowel", {"length": -1, "diameter": 0.01}, "length must be a positive"),
+        ("panel", {"size": [0.1, 0.2, 0.003]}, "x must be the long side"),
+        ("panel", {"size": [0.2, 0.1]}, "three positive"),
+        ("sphere", {}, "unknown shape"),
+    ],
+)
 def test_bad_plain_components_raise(shape, dims, message):
     with pytest.raises(ComponentError, match=message):
         component_from_plain("x", shape, dims)
 
 
 def test_unknown_attach_point_names_the_known_ones():
-    with pytest.raises(ComponentError, match="has no attach point 'middle' \\(it has bottom, top\\)"):
+    with pytest.raises(
+        ComponentError, match="has no attach point 'middle' \\(it has bottom, top\\)"
+    ):
         DOWEL_6IN.attach_point("middle")
 
 

@@ -73,7 +73,12 @@ def test_storage_slot_grasp_is_reachable(worlds, obj, part):
     assert pre.ok, f"pre-grasp: {pre.reason}"
 
 
-SPOTS = [(o, spot.name, shape) for o in OBJECTS for spot in CELL.build_spots for shape in ("dowel", "panel")]
+SPOTS = [
+    (o, spot.name, shape)
+    for o in OBJECTS
+    for spot in CELL.build_spots
+    for shape in ("dowel", "panel")
+]
 
 
 @pytest.mark.parametrize(("obj", "spot", "shape"), SPOTS, ids=[f"{o}-{s}-{k}" for o, s, k in SPOTS])
@@ -121,8 +126,9 @@ def _object_poses(obj, area):
 OBJECT_CASES = [(o, i) for o, obj in OBJECTS.items() for i in range(len(obj.layout))]
 
 
-@pytest.mark.parametrize(("obj", "index"), OBJECT_CASES,
-                         ids=[f"{o}-{OBJECTS[o].layout[i][0]}" for o, i in OBJECT_CASES])
+@pytest.mark.parametrize(
+    ("obj", "index"), OBJECT_CASES, ids=[f"{o}-{OBJECTS[o].layout[i][0]}" for o, i in OBJECT_CASES]
+)
 def test_object_pose_and_its_pre_insertion_poses_are_reachable(worlds, obj, index):
     sim = worlds[obj]
     poses = _object_poses(obj, CELL.object_area)

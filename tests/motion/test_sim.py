@@ -93,7 +93,9 @@ def test_ik_out_of_reach_is_a_result_with_a_reason(sim):
 
 
 def test_ik_into_the_table_reports_the_collision(sim):
-    into = frame_from_axes((0.5, 0.3, 0.70), (1, 0, 0), (0, 0, -1))  # 5 cm under the workstation's top
+    into = frame_from_axes(
+        (0.5, 0.3, 0.70), (1, 0, 0), (0, 0, -1)
+    )  # 5 cm under the workstation's top
     result = sim.ik(into)
     assert not result.ok
     assert "solutions collide" in result.reason and "workstation" in result.reason

@@ -16,8 +16,12 @@ from tmp.motion.storage import layout_storage
 
 def _corners(spec, world_from_component):
     half = np.asarray(spec.size) / 2
-    pts = np.array([[sx * half[0], sy * half[1], sz * half[2], 1.0]
-                     for sx, sy, sz in itertools.product((-1, 1), repeat=3)])
+    pts = np.array(
+        [
+            [sx * half[0], sy * half[1], sz * half[2], 1.0]
+            for sx, sy, sz in itertools.product((-1, 1), repeat=3)
+        ]
+    )
     return (np.asarray(world_from_component) @ pts.T).T[:, :3]
 
 
@@ -25,7 +29,9 @@ def _corners(spec, world_from_component):
 def test_every_part_of_the_bill_has_a_slot(cell, name):
     parts = OBJECTS[name].parts
     layout = layout_storage(parts, cell.storage)
-    assert [s.part for s in layout.slots] == sorted(parts, key=lambda p: cell.storage.order.index(p.spec.shape))
+    assert [s.part for s in layout.slots] == sorted(
+        parts, key=lambda p: cell.storage.order.index(p.spec.shape)
+    )
     assert layout.depth <= cell.storage.size[1]
 
 
@@ -44,7 +50,10 @@ def test_slots_are_on_the_storage_table_inside_the_area(cell, name):
 @pytest.mark.parametrize("name", sorted(OBJECTS))
 def test_parts_do_not_overlap(cell, name):
     layout = layout_storage(OBJECTS[name].parts, cell.storage)
-    boxes = [(_corners(s.part.spec, s.matrix).min(0), _corners(s.part.spec, s.matrix).max(0)) for s in layout.slots]
+    boxes = [
+        (_corners(s.part.spec, s.matrix).min(0), _corners(s.part.spec, s.matrix).max(0))
+        for s in layout.slots
+    ]
     for (alo, ahi), (blo, bhi) in itertools.combinations(boxes, 2):
         assert (ahi <= blo + 1e-9).any() or (bhi <= alo + 1e-9).any()
 
@@ -52,7 +61,9 @@ def test_parts_do_not_overlap(cell, name):
 def test_panels_stand_and_every_grasp_comes_from_above(cell):
     layout = layout_storage(OBJECTS["shelf"].parts, cell.storage)
     for slot in layout.slots:
-        assert slot.world_from_tool[:3, 2] == pytest.approx((0.0, 0.0, -1.0), abs=1e-9), slot.part.name
+        assert slot.world_from_tool[:3, 2] == pytest.approx((0.0, 0.0, -1.0), abs=1e-9), (
+            slot.part.name
+        )
         if slot.section == "panel":
             assert abs(slot.matrix[2, 1]) == pytest.approx(1.0)  # the panel's y is vertical
 
@@ -72,7 +83,9 @@ def test_rows_wrap_when_a_section_is_full(cell):
 
 def test_too_small_an_area_names_the_field(cell):
     small = dataclasses.replace(cell.storage, size=(0.62, 0.20))
-    with pytest.raises(StorageLayoutError, match=r"workcell.storage.area.size: the bill needs 0.\d+ m"):
+    with pytest.raises(
+        StorageLayoutError, match=r"workcell.storage.area.size: the bill needs 0.\d+ m"
+    ):
         layout_storage(OBJECTS["shelf"].parts, small)
 
 
@@ -83,8 +96,15 @@ def test_a_panel_wider_than_the_area_is_an_error(cell):
 
 
 def test_console_bill_does_not_fit_the_default_area(cell):
-    console = [(DOWEL_6IN, 24), (PANEL_6X8, 6), (panel("panel_6x16", (0.4064, 0.1524, 0.003175)), 2),
-               (HRC_BRACKETS["T"], 4), (HRC_BRACKETS["F"], 8), (HRC_BRACKETS["S90"], 12),
-               (HRC_BRACKETS["S180"], 4), (HRC_BRACKETS["T180"], 4)]
+    console = [
+        (DOWEL_6IN, 24),
+        (PANEL_6X8, 6),
+        (panel("panel_6x16", (0.4064, 0.1524, 0.003175)), 2),
+        (HRC_BRACKETS["T"], 4),
+        (HRC_BRACKETS["F"], 8),
+        (HRC_BRACKETS["S90"], 12),
+        (HRC_BRACKETS["S180"], 4),
+        (HRC_BRACKETS["T180"], 4),
+    ]
     with pytest.raises(StorageLayoutError):
         layout_storage(parts_from_bill(console), cell.storage)

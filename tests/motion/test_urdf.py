@@ -63,7 +63,9 @@ def test_fingers_open_to_the_stroke(bare):
         left, right = bare.link_pose("finger_left"), bare.link_pose("finger_right")
         # The fingers close along the tool's y axis, symmetric about the TCP.
         tool = bare.link_pose("tool")
-        gap = np.linalg.inv(tool) @ np.array([*left[:3, 3], 1.0]) - np.linalg.inv(tool) @ np.array([*right[:3, 3], 1.0])
+        gap = np.linalg.inv(tool) @ np.array([*left[:3, 3], 1.0]) - np.linalg.inv(tool) @ np.array(
+            [*right[:3, 3], 1.0]
+        )
         assert gap[:3] == pytest.approx((0.0, 0.02, 0.0), abs=1e-6)
 
 
