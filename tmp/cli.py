@@ -390,10 +390,9 @@ def _print_recipes(task: Any, design: Any, result: Any) -> None:
 # ---------------------------------------------------------- graph, plans, schedule
 
 
-def _recipe_and_ops(
-    args: argparse.Namespace, progress: Progress
-) -> tuple[Any, Any, Any, Any] | None:
-    from tmp.operations import build_operations
+def _load_recipe(args: argparse.Namespace, progress: Progress) -> tuple[Any, Any, Any, Any] | None:
+    """The task, its design, the recipe ``--recipe`` names and the scene; None (after
+    saying why) when the task has no single design or no recipe."""
     from tmp.pipeline import NoDesign, find_recipe, load_design, load_scene_or_default
 
     scene = load_scene_or_default(args.scene)
@@ -405,11 +404,10 @@ def _recipe_and_ops(
     except NoDesign as exc:
         print(f"{args.task}: {exc}")
         return None
-    om = build_operations(task, design, scene, recipe)
     anchor = getattr(args, "anchor", None)
     if anchor is not None and anchor not in {e.id for e in recipe.elements}:
         raise _BadFlag(f"--anchor: {anchor!r} is not an element of recipe {recipe.id}")
-    return task, design, recipe, om, scene
+    return task, design, recipe, scene
 
 
 class _BadFlag(TmpError):
@@ -419,12 +417,13 @@ class _BadFlag(TmpError):
 def _cmd_graph(args: argparse.Namespace, progress: Progress) -> int:
     from tmp import graph as pg
     from tmp.io import atomic_write
+    from tmp.operations import build_operations
 
-    loaded = _recipe_and_ops(args, progress)
+    loaded = _load_recipe(args, progress)
     if loaded is None:
         return EXIT_UNSOLVED
-    _task, _design, recipe, om, _scene = loaded
-    g = pg.planning_graph(om, args.anchor)
+    task, design, recipe, scene = loaded
+    g = pg.planning_graph(build_operations(task, design, scene, recipe), args.anchor)
     fmt = args.format
     if fmt is None:
         suffix = args.out.rsplit(".", 1)[-1].lower() if args.out and "." in args.out else "png"
@@ -434,7 +433,7 @@ def _cmd_graph(args: argparse.Namespace, progress: Progress) -> int:
                 f"--out {args.out}: give --format (dot, graphml, json, png) or a matching suffix"
             )
     if fmt == "png":
-        data: bytes | str = pg.draw_png(g, args.out or "", expand=args.expand)
+        data: bytes | str = pg.draw_png(g, expand=args.expand)
     elif fmt == "dot":
         data = pg.to_dot(g, expand=args.expand)
     elif fmt == "graphml":
@@ -456,12 +455,13 @@ def _cmd_plans(args: argparse.Namespace, progress: Progress) -> int:
     from itertools import islice
 
     from tmp import graph as pg
+    from tmp.operations import build_operations
 
-    loaded = _recipe_and_ops(args, progress)
+    loaded = _load_recipe(args, progress)
     if loaded is None:
         return EXIT_UNSOLVED
-    _task, _design, recipe, om, _scene = loaded
-    g = pg.planning_graph(om, args.anchor)
+    task, design, recipe, scene = loaded
+    g = pg.planning_graph(build_operations(task, design, scene, recipe), args.anchor)
     count = pg.count_plans(g)
     number = f"{int(count.value)}" if count.exact else f"about {count.value:.3g}"
     print(f"recipe {recipe.id}, anchor {g.graph['anchor']}: {number} task plans ({count.method})")
@@ -474,10 +474,10 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
     from tmp.io import atomic_write
     from tmp.pipeline import gantt_bytes, schedule_recipe
 
-    loaded = _recipe_and_ops(args, progress)
+    loaded = _load_recipe(args, progress)
     if loaded is None:
         return EXIT_UNSOLVED
-    task, design, recipe, _om, scene = loaded
+    task, design, recipe, scene = loaded
     progress.say(f"{task.name}: scheduling recipe {recipe.id} (time limit {args.time_limit})")
     result = schedule_recipe(
         task,
@@ -599,9 +599,7 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
             from tmp.operations import build_operations
 
             om = build_operations(task, design, scene, plan.recipe)
-            atomic_write(
-                out / f"graph_{plan.rank}.png", pg.draw_png(pg.planning_graph(om, anchor), "")
-            )
+            atomic_write(out / f"graph_{plan.rank}.png", pg.draw_png(pg.planning_graph(om, anchor)))
         atomic_write_json(out / "plans.json", doc)
         progress.say(f"{task.name}: wrote {out / 'plans.json'} and {2 * len(ranking.plans)} charts")
     if args.json:

@@ -252,7 +252,7 @@ def _label(n: str, d: dict, per: dict[str, dict[str, int]]) -> str:
     return f"{d['node_info']['bracket']}: {a}-{b}\n{summary}"
 
 
-def draw_png(g: nx.DiGraph, path: str, expand: bool = False) -> bytes:
+def draw_png(g: nx.DiGraph, expand: bool = False) -> bytes:
     """A layered drawing as PNG bytes (the caller writes them atomically)."""
     import io
 

@@ -718,9 +718,11 @@ def human_idle_bound(om: OperationsModel) -> float:
         if op.kind in ("transfer", "move"):
             if any(k != {"robot"} for k in option_kinds):
                 return 0.0
-            (transfers if op.kind == "transfer" else []).append(min(o.seconds for o in op.options))
-            if op.kind == "move":
-                moves[om.op(op.id).element] = min(o.seconds for o in op.options)
+            shortest = min(o.seconds for o in op.options)
+            if op.kind == "transfer":
+                transfers.append(shortest)
+            else:
+                moves[om.op(op.id).element] = shortest
         elif any("human" not in k for k in option_kinds):
             return 0.0
         else:

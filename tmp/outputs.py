@@ -57,14 +57,11 @@ def plan_document(plan: Plan) -> dict[str, Any]:
     om = plan.operations
     after = waits_for(om, s)
     zones = {op.id: list(op.zones) for op in om.model.operations}
-    spot_of = assign_spots(
-        [
-            (span.id[len("spot:") :], span.start, span.end)
-            for span in s.spans
-            if span.id.startswith("spot:")
-        ],
-        om.spots,
-    )
+    spot_of = {
+        sp.id[len("spot:") :]: sp.resource
+        for sp in with_spots(om, s).spans
+        if sp.id.startswith("spot:")
+    }
     assert s.makespan is not None
     operations = []
     for op in s.operations:

@@ -31,15 +31,6 @@ class NoDesign(Exception):
     """The task has no single design to work on (an outcome, exit status 1)."""
 
 
-@dataclass(frozen=True)
-class Loaded:
-    """A task with its design and one recipe."""
-
-    task: Task
-    design: Design
-    recipe: Recipe
-
-
 def load_design(
     path: str | Path, design: int | None = None, progress: Callable[[str], None] | None = None
 ) -> tuple[Task, Design]:
