@@ -25,6 +25,7 @@ from cpsat.model import Precedence as Precedence
 from cpsat.model import Resource as Resource
 from cpsat.model import SchedulingModel as SchedulingModel
 from cpsat.model import Span as Span
+from cpsat.model import StartOrder as StartOrder
 from cpsat.model import SumOfEnds as SumOfEnds
 from cpsat.schedule import ObjectiveResult as ObjectiveResult
 from cpsat.schedule import Schedule as Schedule
@@ -35,6 +36,7 @@ from cpsat.solve import DEFAULT_SEED as DEFAULT_SEED
 from cpsat.solve import DEFAULT_TIME_LIMIT as DEFAULT_TIME_LIMIT
 from cpsat.solve import DEFAULT_WORKERS as DEFAULT_WORKERS
 from cpsat.solve import solve as solve
+from cpsat.symmetry import is_symmetry as is_symmetry
 from cpsat.time import TICKS_PER_SECOND as TICKS_PER_SECOND
 from cpsat.time import to_seconds as to_seconds
 from cpsat.time import to_ticks as to_ticks

@@ -156,6 +156,7 @@ class Builder:
         self._zones()
         self._order_literals()
         self._precedences()
+        self._start_orders()
         self._after_one_of()
         self._spans()
         self._capacities()
@@ -326,6 +327,12 @@ class Builder:
                 self.cp.add(after.start <= before.end + self.length(prec.max_lag)).only_enforce_if(
                     lits
                 )
+
+    def _start_orders(self) -> None:
+        """Symmetry-breaking start orders between present operations."""
+        for order in self.model.start_orders:
+            first, then = self.ops[order.first], self.ops[order.then]
+            self.cp.add(then.start >= first.start).only_enforce_if([first.present, then.present])
 
     def _after_one_of(self) -> None:
         """A bound after-one-of operation follows at least one present candidate."""

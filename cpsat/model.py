@@ -221,6 +221,24 @@ class OrderLiteral:
 
 
 @dataclass(frozen=True)
+class StartOrder:
+    """``then`` starts no earlier than ``first`` starts, when both are present.
+
+    Meant for symmetry breaking: when the caller has proven that the model maps onto
+    itself under a renaming (:func:`cpsat.symmetry.is_symmetry`), ordering the starts
+    of interchangeable operations removes mirror-image schedules without losing the
+    optimum. As with ``known_lower_bound``, a wrong one makes a wrong proof.
+    """
+
+    first: str
+    then: str
+    reason: str = ""
+
+    def __str__(self) -> str:
+        return self.reason or f"{self.then} starts no earlier than {self.first}"
+
+
+@dataclass(frozen=True)
 class Forbidden:
     """A combination of guard literals that may not all hold at once (a mating rule)."""
 
@@ -295,6 +313,7 @@ class SchedulingModel:
     """A lower bound on the makespan, in seconds, that the caller has proven from what
     it knows of its problem (the solver may use it to prove optimality sooner; it is
     rounded down to a tick). A wrong bound makes a wrong proof: give only proven ones."""
+    start_orders: tuple[StartOrder, ...] = ()
 
     def __post_init__(self) -> None:
         _freeze(
@@ -310,6 +329,7 @@ class SchedulingModel:
             "orders",
             "forbidden",
             "objectives",
+            "start_orders",
         )
 
     def operation(self, op_id: str) -> Operation:
@@ -492,6 +512,12 @@ class _Checker:
                 if prec.max_lag < prec.lag:
                     raise ModelError(f"{where}: max_lag {prec.max_lag} is below lag {prec.lag}")
             self._guards(where, prec.guard)
+        for i, order in enumerate(self.model.start_orders):
+            where = f"start order {i} ({order.first} -> {order.then})"
+            self._op(where, order.first)
+            self._op(where, order.then)
+            if order.first == order.then:
+                raise ModelError(f"{where}: an operation cannot be ordered after itself")
         for i, rule in enumerate(self.model.after_one_of):
             where = f"after-one-of {i} ({rule.op})"
             self._op(where, rule.op)

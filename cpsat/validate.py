@@ -105,6 +105,7 @@ class _Validation:
         self._zones()
         self._order_values()
         self._precedences()
+        self._start_orders()
         self._after_one_of()
         self._spans()
         self._forbidden()
@@ -262,6 +263,16 @@ class _Validation:
                 self.fail(
                     f"{prec}: {prec.after!r} starts at {b.start:g} s, more than "
                     f"{prec.max_lag:g} s after {prec.before!r} ends at {a.end:g} s"
+                )
+
+    def _start_orders(self) -> None:
+        """Every start order between present operations holds."""
+        for order in self.model.start_orders:
+            a, b = self.times.get(order.first), self.times.get(order.then)
+            if a is not None and b is not None and b.start < a.start - _EPS:
+                self.fail(
+                    f"{order}: {order.then!r} starts at {b.start:g} s, before "
+                    f"{order.first!r} starts at {a.start:g} s"
                 )
 
     def _after_one_of(self) -> None:

@@ -618,6 +618,17 @@ def _print_ranking(ranking: Any) -> None:
         f"{ranking.task}: {count} recipes, {ranking.strategies if ranking.strategies is not None else '?'} strategies; "
         f"method {ranking.method}, {ranking.scheduled} schedules solved"
     )
+    if ranking.method == "enumerate":
+        if ranking.proven:
+            print(
+                f"  proven: the best {len(ranking.plans)} strategies, each optimal; "
+                f"{ranking.pruned} recipes not scheduled, their bounds show they cannot rank"
+            )
+        else:
+            print(
+                f"  not proven within the time limit: {', '.join(ranking.unproven)} "
+                f"(bound below what it had to beat); {ranking.pruned} recipes pruned by their bounds"
+            )
     if ranking.spread is not None:
         best, worst = ranking.spread
         print(

@@ -116,6 +116,9 @@ def plans_document(ranking: Ranking, settings: dict[str, Any]) -> dict[str, Any]
         else {"best": ranking.spread[0], "worst": ranking.spread[1], "over": ranking.spread_note},
         "settings": settings,
         "reason": ranking.reason,
+        "proven": ranking.proven,
+        "unproven": list(ranking.unproven),
+        "pruned": ranking.pruned,
         "plans": [plan_document(p) for p in ranking.plans],
     }
 

@@ -119,9 +119,9 @@ def schedule_recipe(
     """Schedule one recipe (tmp.plans.schedule_one) and validate the result."""
     from tmp.plans import schedule_one
 
-    om, schedule = schedule_one(
-        task, design, scene, recipe, time_limit, workers, seed, deterministic
-    )
+    result = schedule_one(task, design, scene, recipe, time_limit, workers, seed, deterministic)
+    assert result is not None  # without a cutoff there is always a result
+    om, schedule = result
     violations: tuple[str, ...] = ()
     sequential = 0.0
     if schedule.status in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE):

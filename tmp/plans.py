@@ -2,9 +2,10 @@
 
 Two ways, chosen by the number of recipes (``docs/outputs.md``):
 
-- **enumerate** (few recipes): schedule every recipe on its own, keep each strategy's
-  best member (members of one strategy can differ: in mating, later in motion), rank
-  the strategies by makespan;
+- **enumerate** (up to ENUMERATE_LIMIT recipes): a best-first branch and bound over
+  the recipes, each scheduled on its own from the lowest proven bound up, until no
+  recipe left can enter the best plans; each strategy is represented by its best
+  member (members of one strategy can differ: in mating, later in motion);
 - **choose** (many recipes, the console): the hosts are choices inside one CP-SAT
   model. Hosts that no recipe under the rules allows are removed first (the unary
   rules become domains); a chosen recipe that the rules reject is cut with clingo's
@@ -34,9 +35,10 @@ from asp.task import Task
 from cpsat import Forbidden, Guard, Schedule, SolveStatus, solve, validate
 from tmp.operations import OperationsModel, build_operations, human_idle_bound
 from tmp.scene import Scene
+from tmp.symmetry import canonical, start_orders, symmetry_group
 
-ENUMERATE_LIMIT = 64
-"""int: Tasks with at most this many recipes are ranked by scheduling every recipe."""
+ENUMERATE_LIMIT = 5000
+"""int: Tasks with at most this many recipes are ranked by branch and bound over them."""
 
 
 @dataclass(frozen=True)
@@ -70,6 +72,9 @@ class Ranking:
     spread_note: str
     cuts: int = 0  # recipes the rules rejected and cut from the model
     reason: str = ""  # why there is no plan, when there is none
+    proven: bool = False  # the plans are the best ``top`` strategies, each optimal
+    unproven: tuple[str, ...] = ()  # recipes whose schedules leave the ranking unproven
+    pruned: int = 0  # recipes not scheduled: their bounds show they cannot rank
 
 
 def _with_bound(om: OperationsModel) -> OperationsModel:
@@ -78,6 +83,65 @@ def _with_bound(om: OperationsModel) -> OperationsModel:
     if bound <= 0:
         return om
     return replace(om, model=replace(om.model, known_lower_bound=bound))
+
+
+def _solve_anchor(
+    design: Design,
+    recipe: Recipe,
+    om: OperationsModel,
+    anchor: str,
+    time_limit: float,
+    workers: int,
+    seed: int,
+    deterministic: bool,
+) -> Schedule:
+    """One anchor's model, solved; if not closed, solved again with its symmetries broken.
+
+    Breaking symmetries first would make good schedules harder to find; once one is in
+    hand, its canonical image (tmp.symmetry) is the hint of the second solve, which
+    only has to refute the mirror images of one schedule per orbit. Both bounds are
+    bounds of the same optimum: the better is kept.
+    """
+    s = solve(
+        om.model,
+        time_limit=time_limit,
+        workers=workers,
+        seed=seed,
+        deterministic=deterministic,
+        explain=False,
+    )
+    if s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE):
+        return s
+    group = symmetry_group(design, recipe, om, anchor)
+    if len(group) < 2:
+        return s
+    broken = replace(om.model, start_orders=start_orders(design, om, group))
+    hint = canonical(s, design, om, group) if s.status.has_solution else None
+    t = solve(
+        broken,
+        time_limit=time_limit,
+        workers=workers,
+        seed=seed,
+        deterministic=deterministic,
+        hint=hint,
+        explain=False,
+    )
+    if t.status is SolveStatus.INFEASIBLE:
+        return t
+    best = (
+        t if t.status.has_solution and (not s.status.has_solution or t.makespan < s.makespan) else s
+    )
+    bound = max(s.lower_bound, t.lower_bound)
+    if best.makespan is None:
+        return replace(best, lower_bound=bound)
+    closed = t.status is SolveStatus.OPTIMAL or bound >= best.makespan - 1e-9
+    return replace(
+        best,
+        status=SolveStatus.OPTIMAL if closed else SolveStatus.FEASIBLE,
+        lower_bound=min(bound, best.makespan),
+        gap=(best.makespan - min(bound, best.makespan)) / best.makespan if best.makespan else 0.0,
+        wall_time=s.wall_time + t.wall_time,
+    )
 
 
 def schedule_one(
@@ -89,14 +153,17 @@ def schedule_one(
     workers: int,
     seed: int,
     deterministic: bool = True,
-) -> tuple[OperationsModel, Schedule]:
+    cutoff: float = math.inf,
+) -> tuple[OperationsModel, Schedule] | None:
     """The best schedule of one recipe, validated: branch and bound over the anchor.
 
     Each anchor gives a smaller model with its own proven bound (human_idle_bound);
     anchors are solved from the lowest bound up, each with the whole ``time_limit``,
-    and one whose bound is no better than the best makespan found is pruned. The
-    result is optimal when every anchor was solved to optimality (or proven
-    infeasible) or pruned; its bound is the least of what was proven per anchor.
+    and one whose bound is no better than the best makespan found, or than ``cutoff``
+    (a makespan the caller already has elsewhere), is pruned. The result is optimal
+    when every anchor was solved to optimality (or proven infeasible) or pruned; its
+    bound is the least of what was proven per anchor. None when ``cutoff`` pruned
+    every anchor: no schedule of this recipe beats it.
     """
     anchors = [e.id for e in recipe.elements]
     models = {
@@ -109,17 +176,11 @@ def schedule_one(
     for a in order:
         om = models[a]
         bound = om.model.known_lower_bound
-        if best is not None and best[1].makespan is not None and bound >= best[1].makespan - 1e-9:
+        incumbent = min(cutoff, best[1].makespan if best is not None else math.inf)
+        if bound >= incumbent - 1e-9:
             proven.append(bound)
             continue
-        s = solve(
-            om.model,
-            time_limit=time_limit,
-            workers=workers,
-            seed=seed,
-            deterministic=deterministic,
-            explain=False,
-        )
+        s = _solve_anchor(design, recipe, om, a, time_limit, workers, seed, deterministic)
         closed &= s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE)
         if s.status == SolveStatus.INFEASIBLE:
             continue
@@ -133,6 +194,8 @@ def schedule_one(
             if best is None or s.makespan < best[1].makespan:
                 best = (om, s)
     if best is None:
+        if proven and closed and min(proven) >= cutoff - 1e-9:
+            return None
         # No anchor has a schedule: say why with the whole model's conflict.
         om = _with_bound(build_operations(task, design, scene, recipe))
         return om, solve(
@@ -162,14 +225,20 @@ def rank(
 ) -> Ranking:
     """The ``top`` best plans, one per strategy (module docstring).
 
-    ``time_limit`` is per schedule; ``sample`` random recipes are also scheduled on
-    their own in the choose method, to report the spread.
+    ``time_limit`` is per CP-SAT solve; ``sample`` random recipes are also scheduled
+    on their own (without pruning), to report the spread.
     """
     say = progress or (lambda _m: None)
-    first = enumerate_recipes(task, design, rules, limit=ENUMERATE_LIMIT + 1)
+    counted = not rules and task.parts_mode != "manual"
+    many = counted and count_without_rules(design) > ENUMERATE_LIMIT
+    # Without rules the counts are exact at once: do not list recipes the choose method
+    # does not use.
+    first = enumerate_recipes(
+        task, design, rules, limit=1 if many and method != "enumerate" else ENUMERATE_LIMIT + 1
+    )
     if first.status != "ok":
         return Ranking(task.name, "enumerate", (), 0, 0, 0, None, "", reason=first.reason)
-    few = first.enumerated <= ENUMERATE_LIMIT and not first.truncated
+    few = not many and first.enumerated <= ENUMERATE_LIMIT and not first.truncated
     chosen = method or ("enumerate" if few else "choose")
     if chosen == "enumerate":
         if not few:
@@ -186,6 +255,7 @@ def rank(
             say,
             first.distinct,
             deterministic,
+            sample,
         )
     return _rank_chosen(
         task,
@@ -203,27 +273,103 @@ def rank(
     )
 
 
+@dataclass(frozen=True)
+class _Done:
+    """What the branch and bound learnt of one recipe."""
+
+    recipe: Recipe
+    strategy: str
+    bound: float  # human_idle_bound of the recipe
+    result: tuple[OperationsModel, Schedule] | None = None  # None: not scheduled
+    why: str = ""  # why it was not scheduled
+
+
 def _rank_enumerated(
-    task, design, scene, recipes, top, time_limit, workers, seed, say, strategies, deterministic
+    task,
+    design,
+    scene,
+    recipes,
+    top,
+    time_limit,
+    workers,
+    seed,
+    say,
+    strategies,
+    deterministic,
+    sample=0,
 ) -> Ranking:
+    """Best-first branch and bound over the recipes, one plan per strategy.
+
+    Every recipe has a proven bound (``human_idle_bound``, cheap). Recipes are taken
+    from the lowest bound up. The threshold is the ``top``-th best strategy makespan
+    found so far: a recipe whose bound reaches it cannot enter the best ``top``, nor
+    can one whose bound reaches its own strategy's best, so neither is scheduled. The
+    ranking is proven when the plans are optimal and every recipe scheduled but not
+    chosen has a proven bound no better than what it had to beat.
+    """
     group = automorphisms(design)
-    best: dict[str, tuple[OperationsModel, Schedule, Recipe]] = {}
-    members: dict[str, int] = {}
-    makespans = []
-    for i, r in enumerate(recipes, 1):
-        om, s = schedule_one(task, design, scene, r, time_limit, workers, seed, deterministic)
-        say(f"{task.name}: recipe {i}/{len(recipes)} {r.id}: {s.status}, makespan {s.makespan}")
-        if not s.status.has_solution:
-            continue
-        makespans.append(s.makespan)
+    sc = scene
+    done: list[_Done] = []
+    for r in recipes:
         sid = r.strategy or strategy_id(design, group, dict(r.hosts))
-        members[sid] = members.get(sid, 0) + 1
-        if sid not in best or (s.makespan, r.id) < (best[sid][1].makespan, best[sid][2].id):
-            best[sid] = (om, s, r)
-    ordered = sorted(best.items(), key=lambda kv: (kv[1][1].makespan, kv[1][2].id))[:top]
-    plans = tuple(
-        Plan(k, r, sid, om, s, members[sid]) for k, (sid, (om, s, r)) in enumerate(ordered, 1)
-    )
+        done.append(_Done(r, sid, human_idle_bound(build_operations(task, design, sc, r))))
+    say(f"{task.name}: {len(recipes)} recipes bounded; best-first branch and bound")
+    done.sort(key=lambda d: (d.bound, d.strategy, d.recipe.id))
+    best: dict[str, tuple[float, str]] = {}  # strategy -> (makespan, recipe id)
+    if sample:
+        rng = random.Random(seed)
+        sampled = set(rng.sample(range(len(done)), min(sample, len(done))))
+    else:
+        sampled = set()
+    for i, d in enumerate(done):
+        kth = sorted(v for v in best.values())[top - 1][0] if len(best) >= top else math.inf
+        own = best.get(d.strategy, (math.inf, ""))[0]
+        if i not in sampled:
+            if d.bound >= kth - 1e-9:
+                done[i] = replace(d, why="pruned")
+                continue
+            if d.bound >= own - 1e-9:
+                done[i] = replace(d, why="its strategy has a schedule at its bound")
+                continue
+        cutoff = math.inf if i in sampled else min(kth, own)
+        result = schedule_one(
+            task, design, scene, d.recipe, time_limit, workers, seed, deterministic, cutoff=cutoff
+        )
+        if result is None:
+            done[i] = replace(d, why="no anchor beats what it had to")
+            continue
+        done[i] = replace(d, result=result)
+        s = result[1]
+        say(
+            f"{task.name}: recipe {d.recipe.id} (strategy {d.strategy}, bound {d.bound:.1f}): "
+            f"{s.status}, makespan {s.makespan}"
+        )
+        if s.status.has_solution and (s.makespan, d.recipe.id) < best.get(
+            d.strategy, (math.inf, "")
+        ):
+            best[d.strategy] = (s.makespan, d.recipe.id)
+    by_id = {d.recipe.id: d for d in done}
+    ordered = sorted(best.items(), key=lambda kv: kv[1])[:top]
+    plans = []
+    for k, (sid, (_m, rid)) in enumerate(ordered, 1):
+        d = by_id[rid]
+        assert d.result is not None
+        om, s = d.result
+        members = sum(1 for x in done if x.strategy == sid and x.result is not None)
+        plans.append(Plan(k, d.recipe, sid, om, s, members))
+    kth = plans[-1].makespan if len(plans) == top else math.inf
+    top_value = {p.strategy: p.makespan for p in plans}
+    unproven = []
+    for d in done:
+        if d.result is None or any(p.recipe.id == d.recipe.id for p in plans):
+            continue
+        needed = top_value.get(d.strategy, kth)
+        s = d.result[1]
+        if s.status is not SolveStatus.INFEASIBLE and s.lower_bound < needed - 1e-9:
+            unproven.append(d.recipe.id)
+    unproven += [p.recipe.id for p in plans if p.schedule.status is not SolveStatus.OPTIMAL]
+    scheduled = [d for d in done if d.result is not None]
+    makespans = [d.result[1].makespan for d in scheduled if d.result[1].status.has_solution]
     spread = (min(makespans), max(makespans)) if makespans else None
     reason = (
         ""
@@ -233,13 +379,16 @@ def _rank_enumerated(
     return Ranking(
         task.name,
         "enumerate",
-        plans,
+        tuple(plans),
         len(recipes),
         strategies,
-        len(recipes),
+        len(scheduled),
         spread,
-        f"over all {len(recipes)} recipes",
+        f"over the {len(makespans)} recipes scheduled",
         reason=reason,
+        proven=bool(plans) and not unproven,
+        unproven=tuple(sorted(set(unproven))),
+        pruned=sum(1 for d in done if d.result is None),
     )
 
 

@@ -1,0 +1,129 @@
+"""Symmetry breaking for one recipe with a fixed anchor.
+
+Four legs that carry the same brackets and meet the same panel are interchangeable: a
+schedule with two of them swapped is another schedule with the same makespan, and the
+solver proves optimality by refuting every mirror image. The design's automorphisms
+(asp.strategies) propose the swaps; one that keeps the recipe and the anchor is kept
+only if :func:`cpsat.is_symmetry` confirms that the operations model, renamed by it,
+is the same model (same durations, zones, precedences, mating rules). The kept swaps
+form a group; the start orders below choose one schedule per orbit of schedules, by
+the point-stabiliser chain: the first element of each orbit of elements moves no
+later than the others of that orbit, then the same within what fixes that element.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import replace
+
+from asp.design import Design
+from asp.recipes import Recipe
+from asp.strategies import Automorphism, act, automorphisms
+from cpsat import Schedule, StartOrder, is_symmetry
+from tmp.operations import OperationsModel
+
+_WORD = r"A-Za-z0-9_"
+
+
+def renaming(design: Design, sigma: Automorphism) -> Callable[[str], str]:
+    """The renaming of operation, zone and choice names that ``sigma`` induces.
+
+    Names mention components (``move:D_1``), brackets (``snap:T1@P/spot``) and attach
+    points of components (``snap:T1:D_1.top``); an attach point goes where its
+    connection goes.
+    """
+    comp, brk = sigma.comp(), sigma.brk()
+    words = {**comp, **brk}
+    point_of = {(c.bracket, c.component): c.attach_point for c in design.connections}
+    for c in design.connections:
+        image = point_of.get((brk[c.bracket], comp[c.component]))
+        if image is not None:
+            words[f"{c.component}.{c.attach_point}"] = f"{comp[c.component]}.{image}"
+    changed = {k: v for k, v in words.items() if k != v}
+    if not changed:
+        return lambda text: text
+    keys = sorted(changed, key=lambda k: (-len(k), k))
+    pattern = re.compile(rf"(?<![{_WORD}])(" + "|".join(map(re.escape, keys)) + rf")(?![{_WORD}.])")
+    return lambda text: pattern.sub(lambda m: changed[m.group(1)], text)
+
+
+def symmetry_group(
+    design: Design, recipe: Recipe, om: OperationsModel, anchor: str
+) -> tuple[Automorphism, ...]:
+    """The design's automorphisms that keep the recipe and the anchor and that
+    :func:`cpsat.is_symmetry` confirms on ``om`` (identity first)."""
+    hosts = dict(recipe.hosts)
+    return tuple(
+        sigma
+        for sigma in automorphisms(design)
+        if sigma.comp().get(anchor, anchor) == anchor
+        and act(sigma, hosts) == hosts
+        and is_symmetry(om.model, renaming(design, sigma))
+    )
+
+
+def _chain(design: Design, om: OperationsModel, group: tuple[Automorphism, ...]):
+    """The stabiliser chain: (element, its orbit, the group that fixes the elements
+    before it) for each element whose move is always present, while the group acts."""
+    moves = {op.id for op in om.model.operations if op.kind == "move" and not op.guard}
+    current = list(group)
+    for element, _kind, _config in design.components:
+        if len(current) < 2:
+            return
+        if f"move:{element}" not in moves:
+            continue
+        orbit = sorted({sigma.comp()[element] for sigma in current})
+        if len(orbit) > 1:
+            yield element, orbit, tuple(current)
+        current = [sigma for sigma in current if sigma.comp()[element] == element]
+
+
+def start_orders(
+    design: Design, om: OperationsModel, group: tuple[Automorphism, ...]
+) -> tuple[StartOrder, ...]:
+    """Start orders that keep one schedule of each orbit: along the stabiliser chain,
+    each element moves no later than the others of its orbit."""
+    return tuple(
+        StartOrder(
+            f"move:{element}", f"move:{other}", f"symmetry: {element} moves no later than {other}"
+        )
+        for element, orbit, _group in _chain(design, om, group)
+        for other in orbit
+        if other != element
+    )
+
+
+def canonical(
+    schedule: Schedule, design: Design, om: OperationsModel, group: tuple[Automorphism, ...]
+) -> Schedule:
+    """The image of ``schedule`` under the symmetries that satisfies :func:`start_orders`.
+
+    Along the chain, the element of each orbit that moves first is renamed onto the
+    orbit's first element by a symmetry fixing the elements before it; the result is a
+    schedule of the same model with the same makespan, usable as a hint.
+    """
+    for element, orbit, current in _chain(design, om, group):
+        start = {op.id: op.start for op in schedule.operations}
+        first = min(orbit, key=lambda e: (start[f"move:{e}"], e != element, e))
+        sigma = next(s for s in current if s.comp()[first] == element)
+        schedule = _renamed(schedule, renaming(design, sigma))
+    return schedule
+
+
+def _renamed(schedule: Schedule, name: Callable[[str], str]) -> Schedule:
+    """A schedule with every operation, choice, order literal and span renamed."""
+    return replace(
+        schedule,
+        operations=tuple(
+            sorted(
+                (replace(op, id=name(op.id)) for op in schedule.operations),
+                key=lambda o: (o.start, o.end, o.id),
+            )
+        ),
+        choices=tuple((name(c), name(o)) for c, o in schedule.choices),
+        orders=tuple((name(o), v) for o, v in schedule.orders),
+        spans=tuple(
+            replace(sp, id=name(sp.id), resource=name(sp.resource)) for sp in schedule.spans
+        ),
+    )
