@@ -37,6 +37,7 @@ from cpsat.solve import DEFAULT_TIME_LIMIT as DEFAULT_TIME_LIMIT
 from cpsat.solve import DEFAULT_WORKERS as DEFAULT_WORKERS
 from cpsat.solve import solve as solve
 from cpsat.symmetry import is_symmetry as is_symmetry
+from cpsat.symmetry import maps_onto as maps_onto
 from cpsat.time import TICKS_PER_SECOND as TICKS_PER_SECOND
 from cpsat.time import to_seconds as to_seconds
 from cpsat.time import to_ticks as to_ticks

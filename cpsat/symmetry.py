@@ -13,7 +13,7 @@ Labels and reasons are text for people and are not compared.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Callable, Hashable, Iterable
+from collections.abc import Callable, Hashable
 
 from cpsat.model import GuardWeights, Makespan, SchedulingModel, SumOfEnds
 
@@ -34,19 +34,27 @@ def is_symmetry(model: SchedulingModel, rename: Rename) -> bool:
     >>> is_symmetry(model, {"a": "b", "b": "a"}.get)
     True
     """
+    return maps_onto(model, rename, model)
+
+
+def maps_onto(model: SchedulingModel, rename: Rename, other: SchedulingModel) -> bool:
+    """Whether ``model`` with every name renamed by ``rename`` is ``other``.
+
+    Then the two have the same schedules up to renaming, and the same optimum. (A
+    ``rename`` that returns None keeps the name.)
+    """
 
     def name(text: str) -> str:
         out = rename(text)
         return text if out is None else out
 
-    def same(items: Iterable[Hashable], renamed: Iterable[Hashable]) -> bool:
-        return Counter(items) == Counter(renamed)
-
+    if model.agents != other.agents or model.known_lower_bound != other.known_lower_bound:
+        return False
     for form in _FORMS:
-        if not same(form(model, lambda t: t), form(model, name)):
+        if Counter(form(model, name)) != Counter(form(other, lambda t: t)):
             return False
     # Objectives are lexicographic: they must map in place.
-    objectives = _objectives(model, lambda t: t)
+    objectives = _objectives(other, lambda t: t)
     return objectives is not None and objectives == _objectives(model, name)
 
 

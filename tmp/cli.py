@@ -622,7 +622,8 @@ def _print_ranking(ranking: Any) -> None:
         if ranking.proven:
             print(
                 f"  proven: the best {len(ranking.plans)} strategies, each optimal; "
-                f"{ranking.pruned} recipes not scheduled, their bounds show they cannot rank"
+                f"{ranking.pruned} recipes not scheduled, their bounds show they cannot rank; "
+                f"{ranking.mirrors} mirror images of recipes scheduled"
             )
         else:
             print(

@@ -119,6 +119,7 @@ def plans_document(ranking: Ranking, settings: dict[str, Any]) -> dict[str, Any]
         "proven": ranking.proven,
         "unproven": list(ranking.unproven),
         "pruned": ranking.pruned,
+        "mirrors": ranking.mirrors,
         "plans": [plan_document(p) for p in ranking.plans],
     }
 

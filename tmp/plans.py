@@ -35,7 +35,7 @@ from asp.task import Task
 from cpsat import Forbidden, Guard, Schedule, SolveStatus, solve, validate
 from tmp.operations import OperationsModel, build_operations, human_idle_bound
 from tmp.scene import Scene
-from tmp.symmetry import canonical, start_orders, symmetry_group
+from tmp.symmetry import canonical, mirror, start_orders, symmetry_group
 
 ENUMERATE_LIMIT = 5000
 """int: Tasks with at most this many recipes are ranked by branch and bound over them."""
@@ -75,6 +75,7 @@ class Ranking:
     proven: bool = False  # the plans are the best ``top`` strategies, each optimal
     unproven: tuple[str, ...] = ()  # recipes whose schedules leave the ranking unproven
     pruned: int = 0  # recipes not scheduled: their bounds show they cannot rank
+    mirrors: int = 0  # recipes not scheduled: the model of one scheduled, renamed
 
 
 def _with_bound(om: OperationsModel) -> OperationsModel:
@@ -158,7 +159,9 @@ def schedule_one(
     """The best schedule of one recipe, validated: branch and bound over the anchor.
 
     Each anchor gives a smaller model with its own proven bound (human_idle_bound);
-    anchors are solved from the lowest bound up, each with the whole ``time_limit``,
+    anchors are solved from the lowest bound up, each with the whole ``time_limit``
+    (twice when the symmetry-broken second solve runs), skipping an anchor whose model
+    is the mirror image of one solved (tmp.symmetry.mirror),
     and one whose bound is no better than the best makespan found, or than ``cutoff``
     (a makespan the caller already has elsewhere), is pruned. The result is optimal
     when every anchor was solved to optimality (or proven infeasible) or pruned; its
@@ -173,6 +176,7 @@ def schedule_one(
     best: tuple[OperationsModel, Schedule] | None = None
     proven: list[float] = []
     closed = True
+    solved: list[str] = []
     for a in order:
         om = models[a]
         bound = om.model.known_lower_bound
@@ -180,6 +184,10 @@ def schedule_one(
         if bound >= incumbent - 1e-9:
             proven.append(bound)
             continue
+        # An anchor whose model is the mirror image of one solved has the same optimum.
+        if any(mirror(design, recipe, models[x], recipe, om, (x, a)) for x in solved):
+            continue
+        solved.append(a)
         s = _solve_anchor(design, recipe, om, a, time_limit, workers, seed, deterministic)
         closed &= s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE)
         if s.status == SolveStatus.INFEASIBLE:
@@ -282,6 +290,7 @@ class _Done:
     bound: float  # human_idle_bound of the recipe
     result: tuple[OperationsModel, Schedule] | None = None  # None: not scheduled
     why: str = ""  # why it was not scheduled
+    mirror_of: str = ""  # the recipe scheduled whose model is this one's, renamed
 
 
 def _rank_enumerated(
@@ -308,11 +317,12 @@ def _rank_enumerated(
     chosen has a proven bound no better than what it had to beat.
     """
     group = automorphisms(design)
-    sc = scene
     done: list[_Done] = []
+    full: dict[str, OperationsModel] = {}
     for r in recipes:
         sid = r.strategy or strategy_id(design, group, dict(r.hosts))
-        done.append(_Done(r, sid, human_idle_bound(build_operations(task, design, sc, r))))
+        full[r.id] = build_operations(task, design, scene, r)
+        done.append(_Done(r, sid, human_idle_bound(full[r.id])))
     say(f"{task.name}: {len(recipes)} recipes bounded; best-first branch and bound")
     done.sort(key=lambda d: (d.bound, d.strategy, d.recipe.id))
     best: dict[str, tuple[float, str]] = {}  # strategy -> (makespan, recipe id)
@@ -331,6 +341,21 @@ def _rank_enumerated(
             if d.bound >= own - 1e-9:
                 done[i] = replace(d, why="its strategy has a schedule at its bound")
                 continue
+        twin = next(
+            (
+                x
+                for x in done[:i]
+                if x.strategy == d.strategy
+                and x.result is not None
+                and not x.mirror_of
+                and mirror(design, x.recipe, full[x.recipe.id], d.recipe, full[d.recipe.id])
+            ),
+            None,
+        )
+        if twin is not None:
+            # The same scheduling problem renamed: the same optimum and bound.
+            done[i] = replace(d, result=twin.result, mirror_of=twin.recipe.id)
+            continue
         cutoff = math.inf if i in sampled else min(kth, own)
         result = schedule_one(
             task, design, scene, d.recipe, time_limit, workers, seed, deterministic, cutoff=cutoff
@@ -355,7 +380,7 @@ def _rank_enumerated(
         d = by_id[rid]
         assert d.result is not None
         om, s = d.result
-        members = sum(1 for x in done if x.strategy == sid and x.result is not None)
+        members = sum(1 for x in done if x.strategy == sid and x.result is not None)  # mirrors too
         plans.append(Plan(k, d.recipe, sid, om, s, members))
     kth = plans[-1].makespan if len(plans) == top else math.inf
     top_value = {p.strategy: p.makespan for p in plans}
@@ -368,7 +393,7 @@ def _rank_enumerated(
         if s.status is not SolveStatus.INFEASIBLE and s.lower_bound < needed - 1e-9:
             unproven.append(d.recipe.id)
     unproven += [p.recipe.id for p in plans if p.schedule.status is not SolveStatus.OPTIMAL]
-    scheduled = [d for d in done if d.result is not None]
+    scheduled = [d for d in done if d.result is not None and not d.mirror_of]
     makespans = [d.result[1].makespan for d in scheduled if d.result[1].status.has_solution]
     spread = (min(makespans), max(makespans)) if makespans else None
     reason = (
@@ -389,6 +414,7 @@ def _rank_enumerated(
         proven=bool(plans) and not unproven,
         unproven=tuple(sorted(set(unproven))),
         pruned=sum(1 for d in done if d.result is None),
+        mirrors=sum(1 for d in done if d.mirror_of),
     )
 
 

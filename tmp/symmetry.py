@@ -20,7 +20,7 @@ from dataclasses import replace
 from asp.design import Design
 from asp.recipes import Recipe
 from asp.strategies import Automorphism, act, automorphisms
-from cpsat import Schedule, StartOrder, is_symmetry
+from cpsat import Schedule, StartOrder, is_symmetry, maps_onto
 from tmp.operations import OperationsModel
 
 _WORD = r"A-Za-z0-9_"
@@ -127,3 +127,30 @@ def _renamed(schedule: Schedule, name: Callable[[str], str]) -> Schedule:
             replace(sp, id=name(sp.id), resource=name(sp.resource)) for sp in schedule.spans
         ),
     )
+
+
+def mirror(
+    design: Design,
+    recipe: Recipe,
+    om: OperationsModel,
+    other: Recipe,
+    other_om: OperationsModel,
+    anchors: tuple[str, str] | None = None,
+) -> Automorphism | None:
+    """An automorphism that takes ``recipe`` to ``other`` (and anchor ``anchors[0]`` to
+    ``anchors[1]``) and its operations model onto ``other_om`` exactly (then the two
+    have the same optimum), or None.
+
+    Members of one strategy are images of each other under the design's automorphisms;
+    they are the same scheduling problem only when the geometry agrees too (mating),
+    which the model comparison decides.
+    """
+    hosts, wanted = dict(recipe.hosts), dict(other.hosts)
+    for sigma in automorphisms(design):
+        if anchors is not None and sigma.comp()[anchors[0]] != anchors[1]:
+            continue
+        if act(sigma, hosts) == wanted and maps_onto(
+            om.model, renaming(design, sigma), other_om.model
+        ):
+            return sigma
+    return None
