@@ -27,6 +27,7 @@ from cpsat.model import SchedulingModel as SchedulingModel
 from cpsat.model import Span as Span
 from cpsat.model import StartOrder as StartOrder
 from cpsat.model import SumOfEnds as SumOfEnds
+from cpsat.model import WorkDone as WorkDone
 from cpsat.schedule import ObjectiveResult as ObjectiveResult
 from cpsat.schedule import Schedule as Schedule
 from cpsat.schedule import ScheduledOperation as ScheduledOperation

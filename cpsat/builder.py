@@ -53,6 +53,7 @@ from cpsat.model import (
     SchedulingModel,
     Span,
     SumOfEnds,
+    WorkDone,
 )
 from cpsat.time import to_ticks
 
@@ -480,7 +481,25 @@ class Builder:
             return sum(self._end_or_zero(op_id) for op_id in op_ids)
         if isinstance(objective, GuardWeights):
             return sum(weight * self.literal(guard) for guard, weight in objective.terms)
+        if isinstance(objective, WorkDone):
+            return self._work_done(objective)
         raise TypeError(f"not an objective: {objective!r}")
+
+    def _work_done(self, objective: WorkDone) -> cp_model.IntVar:
+        """A time by which the kind's work done adds up to the objective's seconds."""
+        by = self._int(0, self.horizon, f"work_done[{objective.kind},{objective.seconds}]")
+        terms = []
+        for op_id, op in self.ops.items():
+            for alt in op.alts:
+                count = sum(self._kind_of[a] == objective.kind for a in alt.agents)
+                if count:
+                    done = self._bool(f"done_by[{op_id},{alt.option},{','.join(alt.agents)}]")
+                    self.cp.add_implication(done, alt.present)
+                    self.cp.add(op.end <= by).only_enforce_if(done)
+                    terms.append(alt.length * count * done)
+        need = -(-to_ticks(objective.seconds) // self.grain)
+        self.cp.add(sum(terms) >= need)
+        return by
 
 
 def _grain(model: SchedulingModel) -> int:

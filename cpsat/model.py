@@ -287,7 +287,22 @@ class GuardWeights:
         object.__setattr__(self, "terms", tuple((g, w) for g, w in self.terms))
 
 
-Objective = Makespan | SumOfEnds | GuardWeights
+@dataclass(frozen=True)
+class WorkDone:
+    """Objective: the earliest time by which the operations that agents of ``kind`` do
+    add up to ``seconds`` of their work (a joint operation counts once per such agent).
+
+    Minimised on its own it measures how fast work can ramp up: with one agent of the
+    kind, that agent is idle for at least the optimum minus ``seconds`` before it has
+    done that much, whatever the schedule. Callers turn this into makespan bounds.
+    """
+
+    kind: str
+    seconds: float
+    name: str = "work_done"
+
+
+Objective = Makespan | SumOfEnds | GuardWeights | WorkDone
 
 
 @dataclass(frozen=True)
@@ -589,6 +604,10 @@ class _Checker:
                 for guard, weight in objective.terms:
                     if isinstance(weight, bool) or not isinstance(weight, int):
                         raise ModelError(f"{where}: weight of {guard} must be an integer")
+            elif isinstance(objective, WorkDone):
+                if objective.kind not in {a.kind for a in self.model.agents}:
+                    raise ModelError(f"{where}: no agent of kind {objective.kind!r}")
+                self._seconds(where, objective.seconds)
             elif not isinstance(objective, Makespan):
                 raise ModelError(f"objectives: {objective!r} is not an objective")
 

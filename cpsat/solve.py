@@ -49,7 +49,15 @@ from ortools.sat.python import cp_model
 
 from cpsat.builder import Builder, Item
 from cpsat.errors import CpsatError, ParameterError
-from cpsat.model import Guard, GuardWeights, Makespan, Objective, SchedulingModel, SumOfEnds
+from cpsat.model import (
+    Guard,
+    GuardWeights,
+    Makespan,
+    Objective,
+    SchedulingModel,
+    SumOfEnds,
+    WorkDone,
+)
 from cpsat.schedule import (
     ObjectiveResult,
     Schedule,
@@ -342,6 +350,7 @@ class _Solution:
     ops: tuple[_OpValue, ...]
     spans: tuple[tuple[str, str, int, int], ...]
     values: tuple[int, ...]
+    kinds: dict[str, str]  # agent name -> kind
 
     @classmethod
     def read(cls, builder: Builder, solver: cp_model.CpSolver) -> _Solution:
@@ -370,7 +379,8 @@ class _Solution:
                     start, end = solver.value(span.start), solver.value(span.end)
                     spans.append((span_id, resource, start * grain, end * grain))
         values = tuple(solver.value(var) for var in builder.variables)
-        return cls(choices, orders, tuple(ops), tuple(spans), values)
+        kinds = {a.name: a.kind for a in builder.model.agents}
+        return cls(choices, orders, tuple(ops), tuple(spans), values, kinds)
 
     def holds(self, guard: Guard) -> bool:
         """Whether ``guard`` holds in this solution."""
@@ -394,6 +404,15 @@ class _Solution:
             return sum(op.end for op in self.ops if not wanted or op.id in wanted)
         if isinstance(objective, GuardWeights):
             return sum(weight for guard, weight in objective.terms if self.holds(guard))
+        if isinstance(objective, WorkDone):
+            need = to_ticks(objective.seconds)
+            done = 0
+            for op in sorted(self.ops, key=lambda o: o.end):
+                count = sum(self.kinds[a] == objective.kind for a in op.agents)
+                done += (op.end - op.start) * count
+                if count and done >= need:
+                    return op.end
+            return 0 if need <= 0 else self.makespan
         raise TypeError(f"not an objective: {objective!r}")
 
 

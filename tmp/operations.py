@@ -21,7 +21,7 @@ import itertools
 import math
 from collections import defaultdict
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from asp.design import Design
 from asp.geometry import object_direction
@@ -40,6 +40,8 @@ from cpsat import (
     Resource,
     SchedulingModel,
     Span,
+    WorkDone,
+    solve,
 )
 from tmp.errors import TmpError
 from tmp.scene import Scene
@@ -686,8 +688,11 @@ def _screws(task: Task, bracket: str, slot: str) -> list[str]:
     return [screw for screw, n in task.screws_for(bracket, slot) for _ in range(n)]
 
 
-def human_idle_bound(om: OperationsModel) -> float:
+def human_idle_bound(om: OperationsModel, ramp: float = 0.0) -> float:
     """A lower bound on the makespan from the human side, in seconds; 0 when unsure.
+
+    ``ramp`` is a proven idle time of the one human before the work at the build spots
+    is done (:func:`ramp_up_idle`); it replaces the head below when larger.
 
     Valid when transfers and moves are robot-only and every other operation needs a
     human (the default templates). Then, whatever the anchor ``a`` and the hosts:
@@ -734,6 +739,8 @@ def human_idle_bound(om: OperationsModel) -> float:
         return 0.0
     transfers.sort()
     head = transfers[0] + transfers[1] if robots == 1 else transfers[0]
+    if humans == 1:
+        head = max(head, ramp)
     cand = dict(om.candidates)
     anchors = next(c.options for c in model.choices if c.name == "anchor")
     best = math.inf
@@ -759,6 +766,43 @@ def human_idle_bound(om: OperationsModel) -> float:
         others = [d for e, d in moves.items() if e != anchor]
         best = min(best, load / humans + head + (min(others) if others else 0.0))
     return 0.0 if best is math.inf else best
+
+
+def ramp_up_idle(om: OperationsModel, time_limit: float = 1.0) -> float:
+    """A proven idle time of the one human before the build spots' work is done; 0 if
+    none is proven or the model is not of that shape.
+
+    For a model with one anchor and one human, minimise the time by which the human has
+    done W seconds of work (cpsat.WorkDone), for W the spot work of each element: the
+    human is idle at least that time minus W before it has done W. Every element's
+    spot work precedes its move, so this idle comes before the last move, during which
+    human_idle_bound counts the human idle too: the two add up. The solves are short;
+    what they prove (CP-SAT's bound, not a schedule found) is what counts.
+    """
+    model = om.model
+    anchors = next((c.options for c in model.choices if c.name == "anchor"), ())
+    kinds = {a.name: a.kind for a in model.agents}
+    if len(anchors) != 1 or sum(1 for k in kinds.values() if k == "human") != 1:
+        return 0.0
+    spot: dict[str, float] = defaultdict(float)
+    for op in model.operations:
+        meaning = om.op(op.id)
+        if meaning.where != "build_spot" or meaning.kind in ("transfer", "move"):
+            continue
+        if op.guard or any(kinds.get(a, a) != "human" for o in op.options for a in o.agents):
+            return 0.0  # spot work that may not happen, or not by the human alone
+        spot[meaning.element] += min(o.seconds for o in op.options)
+    idle = 0.0
+    for work in sorted(set(spot.values())):
+        s = solve(
+            replace(model, objectives=(WorkDone("human", work),), known_lower_bound=0.0),
+            time_limit=time_limit,
+            explain=False,
+        )
+        proven = s.objectives[0].bound if s.objectives else None
+        if proven is not None:
+            idle = max(idle, proven - work)
+    return idle
 
 
 def _present_with(op: Operation, anchor: str) -> bool:

@@ -33,7 +33,7 @@ from asp.recipes import (
 from asp.strategies import act, automorphisms, strategy_id
 from asp.task import Task
 from cpsat import Forbidden, Guard, Schedule, SolveStatus, solve, validate
-from tmp.operations import OperationsModel, build_operations, human_idle_bound
+from tmp.operations import OperationsModel, build_operations, human_idle_bound, ramp_up_idle
 from tmp.scene import Scene
 from tmp.symmetry import canonical, mirror, start_orders, symmetry_group
 
@@ -98,8 +98,9 @@ def _solve_anchor(
 ) -> Schedule:
     """One anchor's model, solved; if not closed, solved again with its symmetries broken.
 
-    Breaking symmetries first would make good schedules harder to find; once one is in
-    hand, its canonical image (tmp.symmetry) is the hint of the second solve, which
+    Before that, the human-side bound is sharpened with the ramp-up idle
+    (tmp.operations.ramp_up_idle), which may close the gap at once. Breaking symmetries
+    first would make good schedules harder to find; once one is in hand, its canonical image (tmp.symmetry) is the hint of the second solve, which
     only has to refute the mirror images of one schedule per orbit. Both bounds are
     bounds of the same optimum: the better is kept.
     """
@@ -113,6 +114,13 @@ def _solve_anchor(
     )
     if s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE):
         return s
+    # A sharper human-side bound, worth its short solves only now.
+    ramped = human_idle_bound(om, ramp_up_idle(om))
+    if ramped > om.model.known_lower_bound:
+        om = replace(om, model=replace(om.model, known_lower_bound=ramped))
+        s = replace(s, lower_bound=max(s.lower_bound, ramped))
+        if s.makespan is not None and s.lower_bound >= s.makespan - 1e-9:
+            return replace(s, status=SolveStatus.OPTIMAL, lower_bound=s.makespan, gap=0.0)
     group = symmetry_group(design, recipe, om, anchor)
     if len(group) < 2:
         return s
