@@ -1,5 +1,6 @@
 """Symmetry checks and start orders: a renaming is accepted only when the model maps
-onto itself, and breaking a real symmetry keeps the optimum."""
+onto itself, and breaking a real symmetry keeps the optimum. And the WorkDone objective
+that the ramp-up bound uses."""
 
 from __future__ import annotations
 
@@ -19,6 +20,7 @@ from cpsat import (
     SchedulingModel,
     SolveStatus,
     StartOrder,
+    WorkDone,
     is_symmetry,
     solve,
     validate,
@@ -92,3 +94,15 @@ def test_breaking_symmetries_keeps_the_optimum(pairs: list[tuple[int, int]]) -> 
     assert plain.status is s.status is SolveStatus.OPTIMAL
     assert s.makespan == plain.makespan
     assert validate(broken, s) == []
+
+
+def test_work_done_is_the_earliest_time_that_much_work_is_done() -> None:
+    """Job 0: robot 2 s then human 3 s; job 1: robot 1 s then human 5 s. The human has
+    done 3 s of work at 5 s at the earliest (job 0 first), 8 s at 9 s (job 1 first)."""
+    model = _jobs([(2, 3), (1, 5)])
+    for seconds, expected in ((3, 5.0), (8, 9.0)):
+        s = solve(replace(model, objectives=(WorkDone("human", seconds),)), time_limit=5)
+        assert s.status is SolveStatus.OPTIMAL
+        assert s.objectives[0].value == s.objectives[0].bound == expected
+    with pytest.raises(ModelError):
+        replace(model, objectives=(WorkDone("alien", 1),)).check()

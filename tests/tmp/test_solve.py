@@ -15,7 +15,7 @@ from asp.task import load_task
 from cpsat import solve, validate
 from tmp.cli import main
 from tmp.io import atomic_write
-from tmp.operations import build_operations, human_idle_bound
+from tmp.operations import build_operations, human_idle_bound, ramp_up_idle
 from tmp.scene import load_scene
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -107,3 +107,22 @@ def test_human_idle_bound_is_sound(name: str) -> None:
         assert bound <= plain.makespan + 1e-9
         hinted = solve(replace(om.model, known_lower_bound=bound), time_limit=20)
         assert hinted.makespan == plain.makespan and not validate(om.model, hinted)
+
+
+def test_ramp_up_bound_is_sound() -> None:
+    """With the ramp-up idle the bound stays at most the optimum that CP-SAT proves
+    without it, for every recipe and anchor of the tiny task; and it is sharper on some."""
+    task = load_task(ROOT / "tasks" / "tiny" / "two_designs.yaml")
+    design = derive_designs(task).designs[0]
+    sharper = 0
+    for recipe in enumerate_recipes(task, design, limit=0).recipes:
+        for element in recipe.elements:
+            om = build_operations(task, design, load_scene(), recipe, anchors=(element.id,))
+            plain = solve(om.model, time_limit=20, explain=False)
+            if plain.makespan is None:
+                continue
+            assert str(plain.status) == "optimal"
+            ramped = human_idle_bound(om, ramp_up_idle(om))
+            assert ramped <= plain.makespan + 1e-9
+            sharper += ramped > human_idle_bound(om)
+    assert sharper >= 2
