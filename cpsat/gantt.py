@@ -29,6 +29,10 @@ FORMATS = ("png", "svg")
 
 _IDLE_COLOUR = "#e6e6e6"
 _BAR_HEIGHT = 0.7
+_FONT_POINTS = 6.0
+_CHAR_INCHES = 0.6 * _FONT_POINTS / 72  # a typical glyph is about 0.6 em wide
+_MIN_WIDTH = 11.0
+_MAX_WIDTH = 32.0
 
 
 def _colours(kinds: list[str]) -> dict[str, tuple[float, ...]]:
@@ -71,10 +75,16 @@ def plot_gantt(schedule: Schedule, *, title: str | None = None) -> Figure:
     row = {name: i for i, name in enumerate(lanes)}
     colours = _colours(list({op.kind for op in schedule.operations}))
 
-    figure = Figure(figsize=(11, 1.2 + 0.55 * max(len(lanes), 1)), layout="constrained")
+    durations = sorted(op.seconds for op in schedule.operations if op.seconds > 0)
+    typical = durations[len(durations) // 2] if durations else makespan
+    # Wide enough that a typical operation gets about half an inch for its label.
+    inches = min(_MAX_WIDTH, max(_MIN_WIDTH, 4.0 + 0.5 * makespan / max(typical, 1e-3)))
+    figure = Figure(figsize=(inches, 1.2 + 0.55 * max(len(lanes), 1)), layout="constrained")
     FigureCanvasAgg(figure)
     axes = figure.add_subplot()
     width = max(makespan, 1e-3)
+    # Seconds of schedule per inch of axes (the lane names and the legend take ~4 in).
+    per_inch = width * 1.01 / max(inches - 4.0, 1.0)
 
     busy = dict.fromkeys(lanes, 0.0)
     for name in lanes:
@@ -91,10 +101,12 @@ def plot_gantt(schedule: Schedule, *, title: str | None = None) -> Figure:
         for agent in op.agents:
             busy[agent] += op.seconds
             joint = len(op.agents) > 1
-            _bar(axes, row[agent], op.start, op.end, op.label or op.id, colours[op.kind], joint)
+            text = _fit(op.label or op.id, op.seconds / per_inch)
+            _bar(axes, row[agent], op.start, op.end, text, colours[op.kind], joint)
     for span in schedule.spans:
         busy[span.resource] += span.end - span.start
-        _bar(axes, row[span.resource], span.start, span.end, span.id, "#9e9e9e", False)
+        text = _fit(span.id, (span.end - span.start) / per_inch)
+        _bar(axes, row[span.resource], span.start, span.end, text, "#9e9e9e", False)
 
     kind_of = {a.name: a.kind for a in schedule.agents}
     labels = []
@@ -123,6 +135,15 @@ def plot_gantt(schedule: Schedule, *, title: str | None = None) -> Figure:
     return figure
 
 
+def _fit(text: str, inches: float) -> str:
+    """The label if it fits a bar ``inches`` wide; else its last word (the part that
+    tells operations of one kind apart, e.g. the screw), else nothing."""
+    for candidate in (text, text.split()[-1] if text.split() else ""):
+        if len(candidate) * _CHAR_INCHES <= inches * 0.95:
+            return candidate
+    return ""
+
+
 def _bar(
     axes: Axes,
     lane: int,
@@ -144,8 +165,8 @@ def _bar(
         linewidth=2.0 if joint else 0.5,
     )
     axes.add_patch(bar)
-    label = axes.text((start + end) / 2, lane, text, ha="center", va="center", fontsize="x-small")
-    label.set_clip_path(bar)
+    if text:
+        axes.text((start + end) / 2, lane, text, ha="center", va="center", fontsize=_FONT_POINTS)
 
 
 def save_gantt(

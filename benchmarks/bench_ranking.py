@@ -1,0 +1,75 @@
+"""Ranking figures for BENCHMARKS.md (the best-plans issue): the best 3 strategies.
+
+Usage: .venv/bin/python benchmarks/bench_ranking.py [--time-limit S] [--workers N]
+       [--nondeterministic] [--objects table,shelf,chair] [--top K]
+
+For each object, ``tmp.plans.rank`` (what ``coassembly solve`` runs): the best-first
+branch and bound over the recipes. Prints each plan (recipe, strategy, makespan,
+bound, status), whether the ranking is proven, how many recipes were scheduled,
+pruned by their bounds or skipped as mirror images, the spread, and the wall time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from asp.design import derive_designs
+from asp.task import load_task
+from cpsat import validate
+from tmp.plans import rank
+from tmp.scene import load_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--time-limit", type=float, default=30.0)
+    ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--nondeterministic", action="store_true")
+    ap.add_argument("--objects", default="table,shelf,chair")
+    ap.add_argument("--top", type=int, default=3)
+    args = ap.parse_args()
+    scene = load_scene()
+    for name in args.objects.split(","):
+        task = load_task(ROOT / "tasks" / f"{name}.yaml")
+        design = derive_designs(task).designs[0]
+        t0 = time.perf_counter()
+        ranking = rank(
+            task,
+            design,
+            scene,
+            top=args.top,
+            time_limit=args.time_limit,
+            workers=args.workers,
+            deterministic=not args.nondeterministic,
+            progress=lambda m: print(f"  [{time.perf_counter() - t0:7.1f} s] {m}", file=sys.stderr),
+        )
+        wall = time.perf_counter() - t0
+        for plan in ranking.plans:
+            assert not validate(plan.operations.model, plan.schedule)
+            s = plan.schedule
+            print(
+                f"{name} plan {plan.rank}: recipe {plan.recipe.id} strategy {plan.strategy}: "
+                f"{s.status} makespan {s.makespan:.1f} bound {s.lower_bound:.1f}",
+                flush=True,
+            )
+        spread = (
+            f"{ranking.spread[0]:.1f} to {ranking.spread[1]:.1f} s {ranking.spread_note}"
+            if ranking.spread
+            else "none"
+        )
+        print(
+            f"{name}: {ranking.recipes} recipes, {ranking.strategies} strategies; ranking "
+            f"{'proven' if ranking.proven else 'not proven (' + ', '.join(ranking.unproven) + ')'}; "
+            f"{ranking.scheduled} scheduled, {ranking.pruned} pruned by bound, "
+            f"{ranking.mirrors} mirror images; spread {spread}; wall {wall:.1f} s",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()
