@@ -161,6 +161,13 @@ def _parser() -> _Parser:
         metavar="N",
         help="also schedule N random recipes (choose)",
     )
+    v.add_argument(
+        "--max-recipes",
+        type=_positive,
+        default=None,
+        metavar="N",
+        help="schedule at most N recipes (enumerate); the ranking then says what is unproven",
+    )
     v.add_argument("--design", type=_positive, default=None, metavar="N")
     v.set_defaults(run=_cmd_solve)
     return p
@@ -574,6 +581,7 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         method=args.method,
         sample=args.sample,
         deterministic=not args.nondeterministic,
+        limit=args.max_recipes,
     )
     settings = {
         "time_limit": args.time_limit,
@@ -582,6 +590,7 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         "deterministic": not args.nondeterministic,
         "scene": scene.name,
         "objective": args.objective,
+        "max_recipes": args.max_recipes,
     }
     doc = plans_document(ranking, settings)
     if args.out:
@@ -627,8 +636,10 @@ def _print_ranking(ranking: Any) -> None:
             )
         else:
             print(
-                f"  not proven within the time limit: {', '.join(ranking.unproven)} "
-                f"(bound below what it had to beat); {ranking.pruned} recipes pruned by their bounds"
+                f"  not proven: {len(ranking.unproven)} recipes could still rank "
+                f"({', '.join(ranking.unproven[:5])}{', ...' if len(ranking.unproven) > 5 else ''}: "
+                f"bound below what they had to beat, or not scheduled within --max-recipes); "
+                f"{ranking.pruned} recipes pruned by their bounds, {ranking.mirrors} mirror images"
             )
     if ranking.spread is not None:
         best, worst = ranking.spread

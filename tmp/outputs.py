@@ -120,6 +120,7 @@ def plans_document(ranking: Ranking, settings: dict[str, Any]) -> dict[str, Any]
         "unproven": list(ranking.unproven),
         "pruned": ranking.pruned,
         "mirrors": ranking.mirrors,
+        "unscheduled": ranking.unscheduled,
         "plans": [plan_document(p) for p in ranking.plans],
     }
 

@@ -76,6 +76,7 @@ class Ranking:
     unproven: tuple[str, ...] = ()  # recipes whose schedules leave the ranking unproven
     pruned: int = 0  # recipes not scheduled: their bounds show they cannot rank
     mirrors: int = 0  # recipes not scheduled: the model of one scheduled, renamed
+    unscheduled: int = 0  # recipes left when the limit on schedules was reached
 
 
 def _with_bound(om: OperationsModel) -> OperationsModel:
@@ -163,6 +164,7 @@ def schedule_one(
     seed: int,
     deterministic: bool = True,
     cutoff: float = math.inf,
+    explain: bool = True,
 ) -> tuple[OperationsModel, Schedule] | None:
     """The best schedule of one recipe, validated: branch and bound over the anchor.
 
@@ -174,7 +176,8 @@ def schedule_one(
     (a makespan the caller already has elsewhere), is pruned. The result is optimal
     when every anchor was solved to optimality (or proven infeasible) or pruned; its
     bound is the least of what was proven per anchor. None when ``cutoff`` pruned
-    every anchor: no schedule of this recipe beats it.
+    every anchor: no schedule of this recipe beats it. Without ``explain``, a recipe with
+    no schedule is not explained (the ranking does not need to know why).
     """
     anchors = [e.id for e in recipe.elements]
     models = {
@@ -185,6 +188,7 @@ def schedule_one(
     proven: list[float] = []
     closed = True
     solved: list[str] = []
+    last: Schedule | None = None
     for a in order:
         om = models[a]
         bound = om.model.known_lower_bound
@@ -196,7 +200,7 @@ def schedule_one(
         if any(mirror(design, recipe, models[x], recipe, om, (x, a)) for x in solved):
             continue
         solved.append(a)
-        s = _solve_anchor(design, recipe, om, a, time_limit, workers, seed, deterministic)
+        s = last = _solve_anchor(design, recipe, om, a, time_limit, workers, seed, deterministic)
         closed &= s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE)
         if s.status == SolveStatus.INFEASIBLE:
             continue
@@ -212,8 +216,12 @@ def schedule_one(
     if best is None:
         if proven and closed and min(proven) >= cutoff - 1e-9:
             return None
-        # No anchor has a schedule: say why with the whole model's conflict.
         om = _with_bound(build_operations(task, design, scene, recipe))
+        if not explain and last is not None:
+            return om, replace(
+                last, status=SolveStatus.INFEASIBLE if closed else SolveStatus.TIMEOUT
+            )
+        # No anchor has a schedule: say why with the whole model's conflict.
         return om, solve(
             om.model, time_limit=time_limit, workers=workers, seed=seed, deterministic=deterministic
         )
@@ -238,11 +246,13 @@ def rank(
     method: str | None = None,
     sample: int = 0,
     deterministic: bool = True,
+    limit: int | None = None,
 ) -> Ranking:
     """The ``top`` best plans, one per strategy (module docstring).
 
     ``time_limit`` is per CP-SAT solve; ``sample`` random recipes are also scheduled
-    on their own (without pruning), to report the spread.
+    on their own (without pruning), to report the spread; ``limit`` caps the recipes
+    the enumerate method schedules (a count, so that runs stay reproducible).
     """
     say = progress or (lambda _m: None)
     counted = not rules and task.parts_mode != "manual"
@@ -272,6 +282,7 @@ def rank(
             first.distinct,
             deterministic,
             sample,
+            limit,
         )
     return _rank_chosen(
         task,
@@ -314,6 +325,7 @@ def _rank_enumerated(
     strategies,
     deterministic,
     sample=0,
+    limit=None,
 ) -> Ranking:
     """Best-first branch and bound over the recipes, one plan per strategy.
 
@@ -322,7 +334,9 @@ def _rank_enumerated(
     found so far: a recipe whose bound reaches it cannot enter the best ``top``, nor
     can one whose bound reaches its own strategy's best, so neither is scheduled. The
     ranking is proven when the plans are optimal and every recipe scheduled but not
-    chosen has a proven bound no better than what it had to beat.
+    chosen has a proven bound no better than what it had to beat. With ``limit``, at
+    most that many recipes are scheduled (mirror images are free); the rest are reported
+    as unproven when their bounds could have let them rank.
     """
     group = automorphisms(design)
     done: list[_Done] = []
@@ -339,9 +353,13 @@ def _rank_enumerated(
         sampled = set(rng.sample(range(len(done)), min(sample, len(done))))
     else:
         sampled = set()
+    count = 0
     for i, d in enumerate(done):
         kth = sorted(v for v in best.values())[top - 1][0] if len(best) >= top else math.inf
         own = best.get(d.strategy, (math.inf, ""))[0]
+        if limit is not None and count >= limit:
+            done[i] = replace(d, why="limit")
+            continue
         if i not in sampled:
             if d.bound >= kth - 1e-9:
                 done[i] = replace(d, why="pruned")
@@ -366,8 +384,18 @@ def _rank_enumerated(
             continue
         cutoff = math.inf if i in sampled else min(kth, own)
         result = schedule_one(
-            task, design, scene, d.recipe, time_limit, workers, seed, deterministic, cutoff=cutoff
+            task,
+            design,
+            scene,
+            d.recipe,
+            time_limit,
+            workers,
+            seed,
+            deterministic,
+            cutoff=cutoff,
+            explain=False,
         )
+        count += 1
         if result is None:
             done[i] = replace(d, why="no anchor beats what it had to")
             continue
@@ -394,9 +422,13 @@ def _rank_enumerated(
     top_value = {p.strategy: p.makespan for p in plans}
     unproven = []
     for d in done:
-        if d.result is None or any(p.recipe.id == d.recipe.id for p in plans):
+        if any(p.recipe.id == d.recipe.id for p in plans):
             continue
         needed = top_value.get(d.strategy, kth)
+        if d.result is None:
+            if d.why == "limit" and d.bound < needed - 1e-9:
+                unproven.append(d.recipe.id)
+            continue
         s = d.result[1]
         if s.status is not SolveStatus.INFEASIBLE and s.lower_bound < needed - 1e-9:
             unproven.append(d.recipe.id)
@@ -421,7 +453,8 @@ def _rank_enumerated(
         reason=reason,
         proven=bool(plans) and not unproven,
         unproven=tuple(sorted(set(unproven))),
-        pruned=sum(1 for d in done if d.result is None),
+        pruned=sum(1 for d in done if d.result is None and d.why != "limit"),
+        unscheduled=sum(1 for d in done if d.why == "limit"),
         mirrors=sum(1 for d in done if d.mirror_of),
     )
 
