@@ -14,6 +14,7 @@ Output is reproducible: the SVG carries no date and fixed element ids.
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -32,7 +33,7 @@ _BAR_HEIGHT = 0.7
 _FONT_POINTS = 6.0
 _CHAR_INCHES = 0.6 * _FONT_POINTS / 72  # a typical glyph is about 0.6 em wide
 _MIN_WIDTH = 11.0
-_MAX_WIDTH = 32.0
+_MAX_WIDTH = 14.0  # inches of time axis per row
 
 
 def _colours(kinds: list[str]) -> dict[str, tuple[float, ...]]:
@@ -77,37 +78,27 @@ def plot_gantt(schedule: Schedule, *, title: str | None = None) -> Figure:
 
     durations = sorted(op.seconds for op in schedule.operations if op.seconds > 0)
     typical = durations[len(durations) // 2] if durations else makespan
-    # Wide enough that a typical operation gets about half an inch for its label.
-    inches = min(_MAX_WIDTH, max(_MIN_WIDTH, 4.0 + 0.5 * makespan / max(typical, 1e-3)))
-    figure = Figure(figsize=(inches, 1.2 + 0.55 * max(len(lanes), 1)), layout="constrained")
+    # Enough inches of time axis that a typical operation gets half an inch for its
+    # label; a long schedule is cut into rows of at most _MAX_WIDTH inches, stacked.
+    needed = 0.5 * makespan / max(typical, 1e-3)
+    rows = max(1, math.ceil(needed / _MAX_WIDTH))
+    axis_inches = min(_MAX_WIDTH, max(_MIN_WIDTH - 4.0, needed / rows))
+    lane_inches = 0.55 * max(len(lanes), 1)
+    figure = Figure(
+        figsize=(axis_inches + 4.0, 0.8 + rows * (lane_inches + 0.6)), layout="constrained"
+    )
     FigureCanvasAgg(figure)
-    axes = figure.add_subplot()
     width = max(makespan, 1e-3)
-    # Seconds of schedule per inch of axes (the lane names and the legend take ~4 in).
-    per_inch = width * 1.01 / max(inches - 4.0, 1.0)
+    segment = width * 1.01 / rows
+    per_inch = segment / axis_inches  # seconds of schedule per inch of time axis
+    all_axes = figure.subplots(rows, 1, squeeze=False)[:, 0]
 
     busy = dict.fromkeys(lanes, 0.0)
-    for name in lanes:
-        axes.add_patch(
-            Rectangle(
-                (0, row[name] - _BAR_HEIGHT / 2),
-                width,
-                _BAR_HEIGHT,
-                facecolor=_IDLE_COLOUR,
-                edgecolor="none",
-            )
-        )
     for op in schedule.operations:
         for agent in op.agents:
             busy[agent] += op.seconds
-            joint = len(op.agents) > 1
-            text = _fit(op.label or op.id, op.seconds / per_inch)
-            _bar(axes, row[agent], op.start, op.end, text, colours[op.kind], joint)
     for span in schedule.spans:
         busy[span.resource] += span.end - span.start
-        text = _fit(span.id, (span.end - span.start) / per_inch)
-        _bar(axes, row[span.resource], span.start, span.end, text, "#9e9e9e", False)
-
     kind_of = {a.name: a.kind for a in schedule.agents}
     labels = []
     for name in lanes:
@@ -116,22 +107,42 @@ def plot_gantt(schedule: Schedule, *, title: str | None = None) -> Figure:
             labels.append(f"{name} ({kind_of[name]})\nidle {idle:.2f} s")
         else:
             labels.append(f"resource {name}")
-    axes.set_yticks(range(len(lanes)), labels)
-    axes.set_ylim(len(lanes) - 0.5, -0.5)
-    axes.set_xlim(0, width * 1.01)
-    axes.set_xlabel("time [s]")
-    axes.grid(axis="x", color="#cccccc", linewidth=0.5)
-    axes.set_axisbelow(True)
+
+    for index, axes in enumerate(all_axes):
+        for name in lanes:
+            axes.add_patch(
+                Rectangle(
+                    (0, row[name] - _BAR_HEIGHT / 2),
+                    width,
+                    _BAR_HEIGHT,
+                    facecolor=_IDLE_COLOUR,
+                    edgecolor="none",
+                )
+            )
+        for op in schedule.operations:
+            text = _fit(op.label or op.id, op.seconds / per_inch)
+            for agent in op.agents:
+                joint = len(op.agents) > 1
+                _bar(axes, row[agent], op.start, op.end, text, colours[op.kind], joint)
+        for span in schedule.spans:
+            text = _fit(span.id, (span.end - span.start) / per_inch)
+            _bar(axes, row[span.resource], span.start, span.end, text, "#9e9e9e", False)
+        axes.set_yticks(range(len(lanes)), labels)
+        axes.set_ylim(len(lanes) - 0.5, -0.5)
+        axes.set_xlim(index * segment, (index + 1) * segment)
+        axes.grid(axis="x", color="#cccccc", linewidth=0.5)
+        axes.set_axisbelow(True)
+    all_axes[-1].set_xlabel("time [s]")
     handles = [Patch(facecolor=colours[k], label=k) for k in sorted(colours)]
     handles.append(Patch(facecolor=_IDLE_COLOUR, label="idle"))
     if any(len(op.agents) > 1 for op in schedule.operations):
         handles.append(Patch(facecolor="white", edgecolor="black", linewidth=2, label="joint"))
-    axes.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1), fontsize="small")
+    figure.legend(handles=handles, loc="outside right upper", fontsize="small")
     if title is None:
         title = (
             f"makespan {makespan:g} s ({schedule.status}, lower bound {schedule.lower_bound:g} s)"
         )
-    axes.set_title(title)
+    figure.suptitle(title)
     return figure
 
 
@@ -166,7 +177,15 @@ def _bar(
     )
     axes.add_patch(bar)
     if text:
-        axes.text((start + end) / 2, lane, text, ha="center", va="center", fontsize=_FONT_POINTS)
+        axes.text(
+            (start + end) / 2,
+            lane,
+            text,
+            ha="center",
+            va="center",
+            fontsize=_FONT_POINTS,
+            clip_on=True,
+        )
 
 
 def save_gantt(
