@@ -59,12 +59,40 @@ def test_idle_time_is_written_on_each_lane(schedule: Schedule) -> None:
 
 
 def test_operations_are_labelled_and_joint_ones_drawn_in_both_lanes(schedule: Schedule) -> None:
-    (axes,) = plot_gantt(schedule).axes
+    figure = plot_gantt(schedule)
+    (axes,) = figure.axes
     texts = [t.get_text() for t in axes.texts]
     assert texts.count("hold") == 2
     assert {"bring panel", "snap bracket", "at spot"} <= set(texts)
-    legend = [t.get_text() for t in axes.get_legend().get_texts()]
-    assert legend == ["hold", "snap", "transfer", "idle", "joint"]
+    (legend,) = figure.legends
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "hold",
+        "snap",
+        "transfer",
+        "idle",
+        "joint",
+    ]
+
+
+def test_a_long_schedule_wraps_into_rows_and_labels_never_overlap() -> None:
+    """Forty 1 s operations in a row: several rows, each label narrower than its bar."""
+    ops = tuple(
+        Operation(f"op{i}", "snap", (AgentOption("human", 1.0),), label=f"snap bracket {i}")
+        for i in range(40)
+    )
+    model = SchedulingModel(
+        (Agent("ann", "human"),),
+        ops,
+        precedences=tuple(Precedence(f"op{i}", f"op{i + 1}") for i in range(39)),
+    )
+    s = solve(model, time_limit=5)
+    figure = plot_gantt(s)
+    assert len(figure.axes) >= 2
+    renderer = figure.canvas.get_renderer()
+    for axes in figure.axes:
+        boxes = [t.get_window_extent(renderer) for t in axes.texts if t.get_text()]
+        boxes.sort(key=lambda b: b.x0)
+        assert all(a.x1 <= b.x0 + 1 for a, b in zip(boxes, boxes[1:], strict=False))
 
 
 def test_the_time_axis_is_in_seconds(schedule: Schedule) -> None:
