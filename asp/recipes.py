@@ -162,7 +162,9 @@ def _program(
     return prog
 
 
-def _assumptions(prog: Program) -> list[Atom]:
+def rule_assumptions(prog: Program) -> list[Atom]:
+    """The assumptions that make a program with ``recipes.lp`` state the recipes: every
+    user rule, a host for every bracket, and the manual parts, each to hold."""
     return (
         prog.assumption_atoms("_rule")
         + prog.assumption_atoms("_need")
@@ -203,7 +205,7 @@ def enumerate_recipes(
         )
     extra = lex_leader_facts(design, kept) if distinct and len(kept) > 1 else []
     prog = _program(task, design, rules, extra)
-    assumptions = _assumptions(prog)
+    assumptions = rule_assumptions(prog)
 
     def tick(n: int) -> None:
         if progress is not None and n % 10000 == 0:
@@ -305,7 +307,7 @@ def check_recipe(
     """Whether the rules allow a host choice; if not, a minimal set of its hosts that
     they reject together (clingo's core, shrunk by deletion), to cut it as a whole."""
     prog = _fixing_program(task, design, rules)
-    base = _assumptions(prog)
+    base = rule_assumptions(prog)
     fixes: list[Atom] = [("_fix", (b, h)) for b, h in sorted(hosts.items())]
     out = prog.solve(limit=1, assumptions=[*base, *fixes])
     if out.satisfiable:
@@ -324,7 +326,7 @@ def host_domains(
     """For every bracket, the components that host it in at least one recipe under the
     rules: the unary rules (a bracket never on a panel) become domains."""
     prog = _fixing_program(task, design, rules)
-    base = _assumptions(prog)
+    base = rule_assumptions(prog)
     out: dict[str, tuple[str, ...]] = {}
     for b, _t in design.brackets:
         keep = []

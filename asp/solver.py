@@ -90,6 +90,17 @@ class SolveOutcome:
     optimal_only: bool
 
 
+@dataclass(frozen=True)
+class Optimum:
+    """What one call of :meth:`Program.optimize` found."""
+
+    model: tuple[Atom, ...] | None  # the best model found; None when there is none
+    cost: tuple[int, ...]
+    satisfiable: bool | None  # None: not known when the time limit struck
+    proven: bool  # the model is optimal, or no model exists
+    core: tuple[Atom, ...]  # failed assumptions when unsatisfiable
+
+
 class _Collector:
     """Gathers clingo's messages so errors can be reported with file and line."""
 
@@ -270,21 +281,58 @@ class Program:
                 on_model(len(models))
 
         result = self._ctl.solve(assumptions=lits, on_model=take, on_core=core.extend)
-        failed: list[Atom] = []
-        if result.unsatisfiable and core:
-            by_lit = {}
-            for a in assumptions:
-                sa = self._ctl.symbolic_atoms[_symbol(a)]
-                if sa is not None:
-                    by_lit[sa.literal] = a
-            failed = sorted({by_lit[x] for x in core if x in by_lit})
+        failed = self._failed(assumptions, core) if result.unsatisfiable else ()
         return SolveOutcome(
             tuple(models),
             bool(result.exhausted),
             bool(result.satisfiable),
-            tuple(failed),
+            failed,
             self.has_preferences,
         )
+
+    def optimize(
+        self, assumptions: Sequence[Atom] = (), timeout: float | None = None, first: bool = False
+    ) -> Optimum:
+        """The best model under the program's ``#minimize`` and assumptions that must hold.
+
+        Stops after ``timeout`` wall-clock seconds (never, with None) with the best model
+        found so far, not proven optimal; with ``first``, at the first model (to learn
+        whether there is one).
+        """
+        self._ctl.configuration.solve.models = "1" if first else "0"
+        self._ctl.configuration.solve.opt_mode = "opt"
+        lits = [(_symbol(a), True) for a in assumptions]
+        for sym, _ in lits:
+            self._ctl.assign_external(sym, None)
+        best: list[tuple[tuple[Atom, ...], tuple[int, ...]]] = []
+
+        def take(model: clingo.Model) -> None:
+            atoms = tuple(
+                sorted(
+                    (s.name, tuple(_value(a) for a in s.arguments))
+                    for s in model.symbols(shown=True)
+                )
+            )
+            best[:] = [(atoms, tuple(model.cost))]
+
+        with self._ctl.solve(assumptions=lits, on_model=take, async_=True) as handle:
+            if not handle.wait(timeout):
+                handle.cancel()
+            result = handle.get()
+            # An asynchronous solve gives its core by the handle, not by on_core.
+            failed = self._failed(assumptions, handle.core()) if result.unsatisfiable else ()
+        model, cost = best[0] if best else (None, ())
+        satisfiable = True if best else (False if result.unsatisfiable else None)
+        return Optimum(model, cost, satisfiable, bool(result.exhausted), failed)
+
+    def _failed(self, assumptions: Sequence[Atom], core: Sequence[int]) -> tuple[Atom, ...]:
+        """The assumptions whose literals clingo's core names."""
+        by_lit = {}
+        for a in assumptions:
+            sa = self._ctl.symbolic_atoms[_symbol(a)]
+            if sa is not None:
+                by_lit[sa.literal] = a
+        return tuple(sorted({by_lit[x] for x in core if x in by_lit}))
 
 
 def _symbol(atom: Atom) -> clingo.Symbol:
