@@ -79,6 +79,7 @@ class MatingRule:
     element: str
     neighbours: tuple[str, ...]
     reason: str
+    hosts: tuple[tuple[str, str], ...] = ()  # (bracket, host) under which it applies
 
 
 @dataclass(frozen=True)
@@ -633,7 +634,10 @@ def build_operations(
                     f"{e} cannot mate with {' and '.join(pair)} in one move: {a1} needs the approach "
                     f"{_fmt(d1)}, {a2} needs {_fmt(d2)}"
                 )
-                mating.append(MatingRule(e, pair, reason))
+                hosts = tuple(
+                    dict.fromkeys((g.name[len("host:") :], g.option or "") for g in (*g1, *g2))
+                )
+                mating.append(MatingRule(e, pair, reason, hosts))
                 for p1 in placed[o1]:
                     for p2 in placed[o2]:
                         lits = {literal(p1, e), literal(p2, e)}

@@ -1,0 +1,179 @@
+"""The placement order first: hosts, anchor and order, then the schedule of that order.
+
+Whether a plan exists at all is decided by the order in which elements are put in
+place: every element but the anchor moves after one of its neighbours is in place and
+makes every assembly with the neighbours already there, along one approach direction
+(``docs/operations.md``, Mating). That is a small problem (one element per step) next
+to the schedule of every operation, so it is solved first and apart, by clingo
+(:func:`asp.sequence.find_order`), from the mating rules of the operations model and
+the human's work for each host (the cheapest recipe first). The schedule of the recipe
+found, with its anchor and its order fixed, then comes quickly from CP-SAT
+(:func:`ordered_operations`), and serves as a hint to the model where the hosts and
+the anchor are free (:func:`hint_for`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+
+from asp.design import Design
+from asp.recipes import Recipe
+from asp.sequence import HostCost, Mating, Order, find_order
+from asp.task import Task
+from cpsat import Precedence, Schedule
+from tmp.operations import OperationsModel, build_operations
+from tmp.scene import Scene
+
+COST_UNITS_PER_SECOND = 100
+"""int: Host costs go to clingo as integers: human seconds in hundredths."""
+
+
+def mating_of(om: OperationsModel) -> tuple[Mating, ...]:
+    """The mating rules of an operations model, once each, as plain data for clingo."""
+    rules = dict.fromkeys(Mating(r.element, r.neighbours, r.hosts) for r in om.mating)
+    return tuple(rules)
+
+
+def host_costs(om: OperationsModel) -> tuple[HostCost, ...]:
+    """The human's work that each (bracket, host) brings, in hundredths of a second.
+
+    A bracket on host H costs its build on H (at a spot, or in the object when H is the
+    anchor) and its assemblies to the other components it joins; everything else the
+    human does (holds) is the same for every recipe, so it is left out.
+    """
+    kinds = {a.name: a.kind for a in om.model.agents}
+    build: dict[tuple[str, str, str], float] = {}
+    assembly: dict[tuple[str, str], float] = {}
+    for op in om.model.operations:
+        meaning = om.op(op.id)
+        if meaning.bracket is None:
+            continue
+        seconds = min(
+            o.seconds * sum(1 for a in o.agents if kinds.get(a, a) == "human") for o in op.options
+        )
+        if meaning.assembly is not None:
+            other = next(a.other for a in om.assemblies if a.id == meaning.assembly)
+            key = (meaning.bracket, other)
+            assembly[key] = assembly.get(key, 0.0) + seconds
+        else:
+            key3 = (meaning.bracket, meaning.element, meaning.where)
+            build[key3] = build.get(key3, 0.0) + seconds
+    out = []
+    for bracket, hosts in om.candidates:
+        for h in hosts:
+            joined = sum(s for (b, c), s in assembly.items() if b == bracket and c != h)
+            out.append(
+                HostCost(
+                    bracket,
+                    h,
+                    round(
+                        COST_UNITS_PER_SECOND
+                        * (build.get((bracket, h, "build_spot"), 0.0) + joined)
+                    ),
+                    round(
+                        COST_UNITS_PER_SECOND * (build.get((bracket, h, "object"), 0.0) + joined)
+                    ),
+                )
+            )
+    return tuple(out)
+
+
+def plan_order(
+    task: Task,
+    design: Design,
+    om: OperationsModel,
+    rules: Sequence[str | Path] = (),
+    cuts: Sequence[Sequence[tuple[str, str]]] = (),
+    timeout: float = 10.0,
+) -> Order:
+    """The cheapest placement order for the hosts and anchors that ``om`` allows.
+
+    The hosts satisfy the user's ``rules``; each cut is a set of (bracket, host) that
+    may not all hold. ``timeout`` is in wall-clock seconds.
+    """
+    anchors = next(c.options for c in om.model.choices if c.name == "anchor")
+    return find_order(
+        task,
+        design,
+        mating_of(om),
+        host_costs(om),
+        rules,
+        dict(om.candidates),
+        anchors,
+        cuts,
+        timeout,
+    )
+
+
+def why_no_order(om: OperationsModel, order: Order) -> str:
+    """In words, why no recipe has a placement order (``order.status == "none"``)."""
+    if not order.core:
+        return "no further recipe has a placement order (the rules or the cuts exclude the rest)"
+    core = set(order.core)
+    example = next(
+        (r.reason for r in om.mating if r.element in core and core.issuperset(r.neighbours)), ""
+    )
+    shrunk = "" if order.core_minimal else " (not shrunk to a minimum within the time limit)"
+    return (
+        f"no recipe has a placement order: whatever the hosts and the anchor, "
+        f"{', '.join(order.core)} cannot be placed one after another without one of them "
+        f"moving onto neighbours that need different approach directions{shrunk}; "
+        f"for example, {example}"
+    )
+
+
+def ordered_operations(
+    task: Task, design: Design, scene: Scene, recipe: Recipe, order: Sequence[str]
+) -> OperationsModel:
+    """The operations model of ``recipe`` with its elements placed in ``order``.
+
+    The first element is the anchor; every other element moves after the previous one
+    is in place (its move, or the anchor's transfer into the object), so every order
+    literal of the model is decided.
+    """
+    om = build_operations(task, design, scene, recipe, anchors=(order[0],))
+    placement = {i.element: i.id for i in om.info if i.kind == "move"}
+    placement[order[0]] = next(
+        i.id
+        for i in om.info
+        if i.kind == "transfer" and i.where == "object" and i.element == order[0] and not i.bracket
+    )
+    chain = tuple(
+        Precedence(placement[a], placement[b], reason=f"{b} is placed after {a} (the order chosen)")
+        for a, b in zip(order, order[1:], strict=False)
+    )
+    model = replace(om.model, precedences=(*om.model.precedences, *chain))
+    return replace(om, model=model)
+
+
+def hint_for(
+    base: OperationsModel, schedule: Schedule, recipe: Recipe, order: Sequence[str]
+) -> Schedule:
+    """``schedule`` (of :func:`ordered_operations`) with the choices of ``base`` filled in.
+
+    ``base`` has the hosts as choices: each gets the recipe's host, each element the
+    first neighbour placed before it as the one it follows, and an element without a
+    route in ``schedule`` (it hosts a bracket there) is built at a spot.
+    """
+    chosen = dict(schedule.choices)
+    hosts = dict(recipe.hosts)
+    rank = {e: k for k, e in enumerate(order)}
+    neighbours: dict[str, set[str]] = {e: set() for e in order}
+    for a in recipe.assemblies:
+        h, c = a.elements
+        neighbours[h].add(c)
+        neighbours[c].add(h)
+    for choice in base.model.choices:
+        kind, _, what = choice.name.partition(":")
+        if choice.name in chosen:
+            continue
+        if kind == "host":
+            chosen[choice.name] = hosts[what]
+        elif kind == "parent":
+            earlier = [n for n in neighbours[what] if rank[n] < rank[what]]
+            chosen[choice.name] = min(earlier, key=rank.__getitem__) if earlier else "none"
+        elif kind == "route":
+            chosen[choice.name] = "spot"
+    return replace(schedule, choices=tuple(sorted(chosen.items())))
