@@ -34,9 +34,23 @@ from asp.task import Task
 from cpsat import Forbidden, Guard, Schedule, SolveStatus, solve, validate
 from tmp.operations import OperationsModel, build_operations, human_idle_bound
 from tmp.scene import Scene
+from tmp.sequence import (
+    COST_UNITS_PER_SECOND,
+    hint_for,
+    ordered_operations,
+    plan_order,
+    why_no_order,
+)
 
 ENUMERATE_LIMIT = 64
 """int: Tasks with at most this many recipes are ranked by scheduling every recipe."""
+
+ORDER_SHARE = 0.2
+"""float: The share of a plan's time limit (choose) for the placement order search."""
+
+SCHEDULE_SHARE = 0.3
+"""float: The share for scheduling the recipe found in its order; the rest goes to the
+whole model (hosts and anchor free), hinted with that schedule."""
 
 
 @dataclass(frozen=True)
@@ -247,57 +261,96 @@ def _rank_chosen(
     task, design, scene, rules, top, time_limit, workers, seed, say, first, sample, deterministic
 ) -> Ranking:
     group = automorphisms(design)
-    domains = host_domains(task, design, rules) if rules or task.parts_mode == "manual" else None
-    say(f"{task.name}: choosing the recipe inside CP-SAT ({len(group)} automorphisms)")
+    checked = bool(rules) or task.parts_mode == "manual"
+    domains = host_domains(task, design, rules) if checked else None
+    say(f"{task.name}: choosing the recipe: its placement order by clingo, then CP-SAT")
     base = build_operations(task, design, scene, candidates=domains)
     bound = human_idle_bound(base)
-    cuts: list[Forbidden] = []
+    cuts: list[Forbidden] = []  # for CP-SAT: rejected recipes, strategies found
+    excluded: list[tuple[tuple[str, str], ...]] = []  # for clingo: strategies found
+    variable = [b for b, hs in base.candidates if len(hs) > 1]
     plans: list[Plan] = []
     solved = 0
     cut_count = 0
+    reason = ""
     while len(plans) < top:
+        order = plan_order(task, design, base, rules, excluded, ORDER_SHARE * time_limit)
+        if order.status == "none":
+            reason = why_no_order(base, order)
+            break
+        if order.status == "unknown":
+            reason = f"no placement order found within {ORDER_SHARE * time_limit:.1f} s"
+            break
+        assert order.cost is not None
+        say(
+            f"{task.name}: placement order ({order.status}, the hosts' human work "
+            f"{order.cost / COST_UNITS_PER_SECOND:.1f} s), anchor {order.anchor}"
+        )
+        recipe = build_recipe(design, dict(order.hosts))
+        ordered = _with_bound(ordered_operations(task, design, scene, recipe, order.order))
+        fixed = solve(
+            ordered.model,
+            time_limit=SCHEDULE_SHARE * time_limit,
+            workers=workers,
+            seed=seed,
+            deterministic=deterministic,
+        )
+        solved += 1
+        found: list[tuple[OperationsModel, Schedule, Recipe]] = []
+        hint = None
+        if fixed.status.has_solution:
+            _check(ordered, fixed)
+            found.append((ordered, fixed, recipe))
+            hint = hint_for(base, fixed, recipe, order.order)
+            say(f"{task.name}: in that order: {fixed.status}, makespan {fixed.makespan}")
+        # The whole model, hosts and anchor free, from that schedule: a better plan or a
+        # bound over every recipe not excluded.
         model = replace(
             base.model, forbidden=(*base.model.forbidden, *cuts), known_lower_bound=bound
         )
-        s = solve(
-            model, time_limit=time_limit, workers=workers, seed=seed, deterministic=deterministic
+        whole = solve(
+            model,
+            time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE) * time_limit,
+            workers=workers,
+            seed=seed,
+            deterministic=deterministic,
+            hint=hint,
+            explain=False,
         )
         solved += 1
-        if not s.status.has_solution:
-            break
-        problems = validate(model, s)
-        if problems:
-            raise AssertionError(f"the schedule breaks its model: {problems[:3]}")
-        hosts = {b: hs[0] for b, hs in base.candidates if len(hs) == 1}
-        hosts.update(
-            {name[len("host:") :]: opt for name, opt in s.choices if name.startswith("host:")}
-        )
-        ok, core = (
-            check_recipe(task, design, rules, hosts)
-            if rules or task.parts_mode == "manual"
-            else (True, ())
-        )
-        if not ok:
-            cut_count += 1
-            say(
-                f"{task.name}: the rules reject the chosen recipe; cut {', '.join(f'{b}={h}' for b, h in core)}"
-            )
-            cuts.append(
-                Forbidden(
-                    tuple(Guard.pick(f"host:{b}", h) for b, h in core), "rejected by the rules"
+        if whole.status.has_solution:
+            _check(replace(base, model=model), whole)
+            hosts = {b: hs[0] for b, hs in base.candidates if len(hs) == 1}
+            hosts.update({n[len("host:") :]: o for n, o in whole.choices if n.startswith("host:")})
+            ok, core = check_recipe(task, design, rules, hosts) if checked else (True, ())
+            if ok:
+                found.append((replace(base, model=model), whole, build_recipe(design, hosts)))
+            else:
+                cut_count += 1
+                cuts.append(
+                    Forbidden(
+                        tuple(Guard.pick(f"host:{b}", h) for b, h in core), "rejected by the rules"
+                    )
                 )
-            )
-            continue
-        recipe = build_recipe(design, hosts)
+        if not found:
+            reason = "no schedule of the placement order found within the time limit"
+            break
+        om, s, recipe = min(found, key=lambda f: f[1].makespan)
+        proven = max(bound, whole.lower_bound)
+        s = replace(
+            s,
+            status=SolveStatus.OPTIMAL if proven >= s.makespan - 1e-9 else SolveStatus.FEASIBLE,
+            lower_bound=proven,
+            gap=(s.makespan - proven) / s.makespan if s.makespan else 0.0,
+        )
+        hosts = dict(recipe.hosts)
         sid = strategy_id(design, group, hosts)
         recipe = replace(recipe, strategy=sid)
-        om = replace(base, recipe=recipe, model=model)
-        plans.append(Plan(len(plans) + 1, recipe, sid, om, s, 1))
+        plans.append(Plan(len(plans) + 1, recipe, sid, replace(om, recipe=recipe), s, 1))
         say(
             f"{task.name}: plan {len(plans)}: {s.status}, makespan {s.makespan}, bound {s.lower_bound}"
         )
         # The next plan comes from another strategy: exclude every image of this recipe.
-        variable = [b for b, hs in base.candidates if len(hs) > 1]
         images = {tuple(sorted(act(sigma, hosts).items())) for sigma in group}
         for image in sorted(images):
             img = dict(image)
@@ -307,21 +360,28 @@ def _rank_chosen(
                     f"strategy {sid} found",
                 )
             )
+            excluded.append(tuple((b, img[b]) for b in variable))
     spread = None
     note = ""
     if sample:
         rng = random.Random(seed)
         makespans = []
+        unordered = 0
         for i in range(sample):
             hosts = {
                 b: rng.choice(sorted({c.component for c in design.joined(b)}))
                 for b, _t in design.brackets
             }
             r = build_recipe(design, hosts)
-            if rules or task.parts_mode == "manual":
+            if checked:
                 ok, _core = check_recipe(task, design, rules, hosts)
                 if not ok:
                     continue
+            own = build_operations(task, design, scene, r)
+            if plan_order(task, design, own, timeout=ORDER_SHARE * time_limit).status == "none":
+                unordered += 1
+                say(f"{task.name}: random recipe {i + 1}/{sample}: no placement order")
+                continue
             _om, s2 = schedule_one(task, design, scene, r, time_limit, workers, seed, deterministic)
             solved += 1
             if s2.status.has_solution:
@@ -329,13 +389,15 @@ def _rank_chosen(
             say(f"{task.name}: random recipe {i + 1}/{sample}: {s2.status}, makespan {s2.makespan}")
         if makespans:
             spread = (min(makespans), max(makespans))
-            note = f"over {len(makespans)} random recipes, each scheduled on its own"
+            note = (
+                f"over {len(makespans)} random recipes, each scheduled on its own "
+                f"({unordered} of {sample} have no placement order)"
+            )
     count = (
         first.count
         if first.count is not None
         else (count_without_rules(design) if not rules else None)
     )
-    reason = "" if plans else "no schedule within the time limit, or every recipe is infeasible"
     return Ranking(
         task.name,
         "choose",
@@ -346,8 +408,15 @@ def _rank_chosen(
         spread,
         note,
         cut_count,
-        reason,
+        "" if plans else reason,
     )
+
+
+def _check(om: OperationsModel, s: Schedule) -> None:
+    """Stop if a schedule breaks its model (a bug, never an outcome)."""
+    problems = validate(om.model, s)
+    if problems:
+        raise AssertionError(f"the schedule breaks its model: {problems[:3]}")
 
 
 def sequential_time(schedule: Schedule) -> float:
