@@ -1,0 +1,214 @@
+"""Placement orders (tmp.sequence, asp.sequence) against a brute force, and the choose
+method built on them."""
+
+from __future__ import annotations
+
+import itertools
+import random
+from dataclasses import replace
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+from asp.design import derive_designs
+from asp.recipes import build_recipe, enumerate_recipes
+from asp.task import load_task
+from cpsat import solve, validate
+from tmp.operations import MatingRule, build_operations
+from tmp.plans import rank
+from tmp.scene import load_scene
+from tmp.sequence import (
+    COST_UNITS_PER_SECOND,
+    hint_for,
+    host_costs,
+    ordered_operations,
+    plan_order,
+)
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENE = load_scene()
+
+
+def _load(name: str):
+    task = load_task(ROOT / "tasks" / f"{name}.yaml")
+    return task, derive_designs(task).designs[0]
+
+
+def _neighbours(design, hosts: dict[str, str]) -> dict[str, set[str]]:
+    out: dict[str, set[str]] = {n: set() for n, _k, _c in design.components}
+    for c in design.connections:
+        h = hosts[c.bracket]
+        if c.component != h:
+            out[h].add(c.component)
+            out[c.component].add(h)
+    return out
+
+
+def _applies(rule: MatingRule, hosts: dict[str, str]) -> bool:
+    return all(hosts[b] == h for b, h in rule.hosts)
+
+
+def _has_order(elements, mating, neighbours=None) -> bool:
+    """Brute force: can the elements be placed one by one, the last of every set after
+    the rest, with a neighbour in place (when ``neighbours`` is given) and no mating
+    rule broken? Dynamic programming over the sets already placed."""
+    index = {e: i for i, e in enumerate(elements)}
+    rules = [(index[r.element], [index[n] for n in r.neighbours]) for r in mating]
+
+    def fits(e: int, placed: int) -> bool:
+        if (
+            neighbours is not None
+            and placed
+            and not any(placed >> index[n] & 1 for n in neighbours[elements[e]])
+        ):
+            return False
+        return not any(m == e and all(placed >> o & 1 for o in os) for m, os in rules)
+
+    @cache
+    def feasible(placed: int) -> bool:
+        return placed == 0 or any(
+            placed >> e & 1 and fits(e, placed & ~(1 << e)) and feasible(placed & ~(1 << e))
+            for e in range(len(elements))
+        )
+
+    return feasible((1 << len(elements)) - 1)
+
+
+@pytest.mark.parametrize("name", ["table", "shelf"])
+def test_orders_agree_with_brute_force(name: str) -> None:
+    """For every table recipe and 30 random shelf recipes, clingo finds an order exactly
+    when the brute force does, and the order it gives keeps every rule."""
+    task, design = _load(name)
+    recipes = list(enumerate_recipes(task, design, limit=0).recipes)
+    rng = random.Random(7)
+    for recipe in recipes if name == "table" else rng.sample(recipes, 30):
+        hosts = dict(recipe.hosts)
+        om = build_operations(task, design, SCENE, recipe)
+        neighbours = _neighbours(design, hosts)
+        elements = [e.id for e in recipe.elements]
+        order = plan_order(task, design, om)
+        assert (order.status == "optimal") == _has_order(elements, om.mating, neighbours)
+        if order.status != "optimal":
+            continue
+        assert dict(order.hosts) == hosts and sorted(order.order) == sorted(elements)
+        for k, e in enumerate(order.order[1:], 1):
+            placed = set(order.order[:k])
+            assert neighbours[e] & placed, e
+            assert not any(r.element == e and placed.issuperset(r.neighbours) for r in om.mating)
+
+
+def test_cheapest_hosts() -> None:
+    """With the hosts free, the table's order has the least cost over every recipe
+    and anchor (every table recipe has an order), and the cost is its hosts' own."""
+    task, design = _load("table")
+    om = build_operations(task, design, SCENE)
+    costs = {(c.bracket, c.host): c for c in host_costs(om)}
+    order = plan_order(task, design, om)
+    assert order.status == "optimal"
+
+    def cost(hosts: dict[str, str], anchor: str) -> int:
+        return sum(
+            costs[b, h].as_anchor if h == anchor else costs[b, h].at_spot for b, h in hosts.items()
+        )
+
+    least = min(
+        cost(dict(r.hosts), e.id)
+        for r in enumerate_recipes(task, design, limit=0).recipes
+        for e in r.elements
+    )
+    assert order.cost == cost(dict(order.hosts), order.anchor) == least
+
+
+def test_costs_are_the_human_work() -> None:
+    """A schedule's human work is its hosts' cost plus a hold per moved element."""
+    task, design = _load("table")
+    om = build_operations(task, design, SCENE)
+    order = plan_order(task, design, om)
+    recipe = build_recipe(design, dict(order.hosts))
+    ordered = ordered_operations(task, design, SCENE, recipe, order.order)
+    s = solve(ordered.model, time_limit=5)
+    assert s.status.has_solution and not validate(ordered.model, s)
+    human = sum(op.seconds for op in s.operations if "operator" in op.agents)
+    holds = sum(op.seconds for op in s.operations if op.kind == "hold")
+    assert order.cost is not None
+    assert human == pytest.approx(order.cost / COST_UNITS_PER_SECOND + holds)
+
+
+def _timed_orders(model, s):
+    """``s`` with every order literal of ``model`` valued by its times."""
+    starts = {op.id: op.start for op in s.operations}
+    ends = {op.id: op.end for op in s.operations}
+    orders = tuple(
+        (o.name, o.before in ends and o.after in starts and ends[o.before] <= starts[o.after])
+        for o in model.orders
+    )
+    return replace(s, orders=orders)
+
+
+def test_ordered_schedule_and_hint() -> None:
+    """The schedule in the order found places the elements in that order, is a schedule
+    of the recipe's own model, and with the choices filled in, of the model with the
+    hosts free."""
+    task, design = _load("table")
+    base = build_operations(task, design, SCENE)
+    order = plan_order(task, design, base)
+    recipe = build_recipe(design, dict(order.hosts))
+    ordered = ordered_operations(task, design, SCENE, recipe, order.order)
+    s = solve(ordered.model, time_limit=5)
+    assert s.status.has_solution and not validate(ordered.model, s)
+    assert s.choice("anchor") == order.anchor
+    moves = [op.id for op in sorted(s.operations, key=lambda o: o.start) if op.kind == "move"]
+    assert moves == [f"move:{e}" for e in order.order[1:]]
+    own = build_operations(task, design, SCENE, recipe).model
+    assert not validate(own, _timed_orders(own, s))
+    hint = hint_for(base, s, recipe, order.order)
+    assert not validate(base.model, _timed_orders(base.model, hint))
+
+
+def test_console_has_no_order() -> None:
+    """No console recipe has a placement order, and the core clingo names is confirmed
+    by a brute force over every host choice of the brackets between its elements (with
+    no need for a neighbour in place: a relaxation, so none there means none at all)."""
+    task, design = _load("console")
+    base = build_operations(task, design, SCENE)
+    order = plan_order(task, design, base, timeout=20)
+    assert order.status == "none" and order.core_minimal
+    core = set(order.core)
+    assert len(core) == 11 and {"P_bottom_mid", "P_top_mid"} <= core
+    inside = [
+        b for b, hs in base.candidates if core.issuperset(c.component for c in design.joined(b))
+    ]
+    rules = [
+        r
+        for r in base.mating
+        if r.element in core
+        and core.issuperset(r.neighbours)
+        and {b for b, _h in r.hosts} <= set(inside)
+    ]
+    candidates = dict(base.candidates)
+    for choice in itertools.product(*(candidates[b] for b in inside)):
+        hosts = dict(zip(inside, choice, strict=True))
+        assert not _has_order(sorted(core), [r for r in rules if _applies(r, hosts)])
+
+
+def test_rank_console_says_why_at_once() -> None:
+    task, design = _load("console")
+    ranking = rank(task, design, SCENE, top=1, time_limit=60)
+    assert not ranking.plans and ranking.method == "choose"
+    assert (
+        ranking.reason.startswith("no recipe has a placement order")
+        and "P_bottom_mid" in ranking.reason
+    )
+    assert ranking.scheduled == 0
+
+
+def test_rank_choose_on_the_table() -> None:
+    task, design = _load("table")
+    ranking = rank(task, design, SCENE, top=2, time_limit=2, method="choose")
+    assert len(ranking.plans) == 2 and ranking.plans[0].strategy != ranking.plans[1].strategy
+    for plan in ranking.plans:
+        s = plan.schedule
+        assert not validate(plan.operations.model, s)
+        assert 0 < s.lower_bound <= s.makespan
+        assert s.gap == pytest.approx((s.makespan - s.lower_bound) / s.makespan)
