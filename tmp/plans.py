@@ -5,11 +5,15 @@ Two ways, chosen by the number of recipes (``docs/outputs.md``):
 - **enumerate** (few recipes): schedule every recipe on its own, keep each strategy's
   best member (members of one strategy can differ: in mating, later in motion), rank
   the strategies by makespan;
-- **choose** (many recipes, the console): the hosts are choices inside one CP-SAT
-  model. Hosts that no recipe under the rules allows are removed first (the unary
-  rules become domains); a chosen recipe that the rules reject is cut with clingo's
-  core and the model solved again; the next plans exclude every recipe of the
-  strategies already found.
+- **choose** (many recipes, the console): per plan, clingo first finds the hosts, the
+  anchor and the order of placing the elements under the mating rules
+  (``tmp.sequence``; none: no plan, and why); CP-SAT schedules that recipe in that
+  order, then solves the model with the hosts as choices, hinted with that schedule,
+  for a better plan and a bound over every recipe. Hosts that no recipe under the rules
+  allows are removed first (the unary rules become domains); a recipe of the whole
+  model that the rules reject is cut with clingo's core; the next plans exclude every
+  recipe of the strategies already found. ``time_limit`` is per plan there, shared by
+  the three searches (``ORDER_SHARE``, ``SCHEDULE_SHARE``, the rest).
 """
 
 from __future__ import annotations
@@ -176,8 +180,8 @@ def rank(
 ) -> Ranking:
     """The ``top`` best plans, one per strategy (module docstring).
 
-    ``time_limit`` is per schedule; ``sample`` random recipes are also scheduled on
-    their own in the choose method, to report the spread.
+    ``time_limit`` is per schedule (enumerate) or per plan (choose); ``sample`` random
+    recipes are also scheduled on their own in the choose method, to report the spread.
     """
     say = progress or (lambda _m: None)
     first = enumerate_recipes(task, design, rules, limit=ENUMERATE_LIMIT + 1)
@@ -294,6 +298,7 @@ def _rank_chosen(
             workers=workers,
             seed=seed,
             deterministic=deterministic,
+            explain=False,
         )
         solved += 1
         found: list[tuple[OperationsModel, Schedule, Recipe]] = []
