@@ -46,7 +46,9 @@ def main() -> None:
             time_limit=args.time_limit,
             workers=args.workers,
             deterministic=not args.nondeterministic,
-            progress=lambda m: print(f"  [{time.perf_counter() - t0:7.1f} s] {m}", file=sys.stderr),
+            progress=lambda m, t0=t0: print(
+                f"  [{time.perf_counter() - t0:7.1f} s] {m}", file=sys.stderr
+            ),
         )
         wall = time.perf_counter() - t0
         for plan in ranking.plans:
