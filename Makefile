@@ -26,14 +26,16 @@ test-slow: $(STAMP)
 lint: $(STAMP)
 	$(VENV)/bin/ruff check asp cpsat tmp tests benchmarks
 
-# Every figure of BENCHMARKS.md, one script per section (about 15 minutes on 2 cores).
+# Every figure of BENCHMARKS.md, one script per section (about an hour on 2 cores).
 bench: $(STAMP)
 	$(PY) benchmarks/bench_recipes.py
 	$(PY) benchmarks/bench_strategies.py
 	$(PY) benchmarks/bench_ik.py
 	$(PY) benchmarks/bench_cpsat.py
 	$(PY) benchmarks/bench_schedule.py --time-limit 30
-	$(PY) benchmarks/bench_ranking.py
+	$(PY) benchmarks/bench_ranking.py --objects table --time-limit 30
+	$(PY) benchmarks/bench_ranking.py --objects shelf,chair --time-limit 10 --max-recipes 40
+	$(PY) benchmarks/bench_console.py
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info

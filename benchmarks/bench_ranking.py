@@ -1,7 +1,7 @@
 """Ranking figures for BENCHMARKS.md (the best-plans issue): the best 3 strategies.
 
 Usage: .venv/bin/python benchmarks/bench_ranking.py [--time-limit S] [--workers N]
-       [--nondeterministic] [--objects table,shelf,chair] [--top K]
+       [--nondeterministic] [--objects table,shelf,chair] [--top K] [--max-recipes N]
 
 For each object, ``tmp.plans.rank`` (what ``coassembly solve`` runs): the best-first
 branch and bound over the recipes. Prints each plan (recipe, strategy, makespan,
@@ -32,6 +32,7 @@ def main() -> None:
     ap.add_argument("--nondeterministic", action="store_true")
     ap.add_argument("--objects", default="table,shelf,chair")
     ap.add_argument("--top", type=int, default=3)
+    ap.add_argument("--max-recipes", type=int, default=None, help="as coassembly solve's")
     args = ap.parse_args()
     scene = load_scene()
     for name in args.objects.split(","):
@@ -46,6 +47,7 @@ def main() -> None:
             time_limit=args.time_limit,
             workers=args.workers,
             deterministic=not args.nondeterministic,
+            limit=args.max_recipes,
             progress=lambda m, t0=t0: print(
                 f"  [{time.perf_counter() - t0:7.1f} s] {m}", file=sys.stderr
             ),
@@ -68,7 +70,8 @@ def main() -> None:
             f"{name}: {ranking.recipes} recipes, {ranking.strategies} strategies; ranking "
             f"{'proven' if ranking.proven else 'not proven (' + ', '.join(ranking.unproven) + ')'}; "
             f"{ranking.scheduled} scheduled, {ranking.pruned} pruned by bound, "
-            f"{ranking.mirrors} mirror images; spread {spread}; wall {wall:.1f} s",
+            f"{ranking.mirrors} mirror images, {ranking.unscheduled} left at the limit; "
+            f"spread {spread}; wall {wall:.1f} s",
             flush=True,
         )
 

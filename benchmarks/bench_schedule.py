@@ -19,8 +19,10 @@ from pathlib import Path
 from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
 from asp.task import load_task
+from tmp.operations import build_operations
 from tmp.pipeline import schedule_recipe
 from tmp.scene import load_scene
+from tmp.sequence import plan_order, why_no_order
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -76,11 +78,17 @@ def main() -> None:
     recipe = build_recipe(sdesign, hosts)
     res, wall = run("shelf", recipe, args.time_limit, **opts)
     s = res.schedule
-    print(f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan:.1f} bound {s.lower_bound:.1f} wall {wall:.1f} s", flush=True)
+    print(f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan} bound {s.lower_bound:.1f} wall {wall:.1f} s", flush=True)
     for name in ("table", "shelf", "chair", "console"):
         task = load_task(ROOT / "tasks" / f"{name}.yaml")
         design = derive_designs(task).designs[0]
         r = panel_hosted(design) if name != "table" else enumerate_recipes(task, design, limit=1).recipes[0]
+        om = build_operations(task, design, load_scene(), r)
+        order = plan_order(task, design, om)
+        if order.status == "none":
+            # No placement order under the mating rules: no schedule, and clingo says why.
+            print(f"{name}: recipe {r.id}: no placement order: {why_no_order(om, order)[:300]}", flush=True)
+            continue
         res, wall = run(name, r, args.time_limit, **opts)
         s = res.schedule
         if s.makespan is None:
