@@ -68,7 +68,7 @@ def main() -> None:
         )
         print(
             f"{name}: {ranking.recipes} recipes, {ranking.strategies} strategies; ranking "
-            f"{'proven' if ranking.proven else 'not proven (' + ', '.join(ranking.unproven) + ')'}; "
+            f"{'proven' if ranking.proven else f'not proven ({len(ranking.unproven)} recipes could still rank)'}; "
             f"{ranking.scheduled} scheduled, {ranking.pruned} pruned by bound, "
             f"{ranking.mirrors} mirror images, {ranking.unscheduled} left at the limit; "
             f"spread {spread}; wall {wall:.1f} s",
