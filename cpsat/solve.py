@@ -94,6 +94,7 @@ def solve(
     explain: bool = True,
     export: str | os.PathLike[str] | None = None,
     log: bool = False,
+    wall_limit: float | None = None,
 ) -> Schedule:
     """Schedule ``model``, minimising its objectives lexicographically.
 
@@ -121,6 +122,10 @@ def solve(
         text), for debugging.
     log
         Send CP-SAT's search log to the ``cpsat.solve`` logger, at level DEBUG.
+    wall_limit
+        A cap on the wall-clock seconds of the whole call, building the CP-SAT model
+        included, deterministic runs too (one it stops is not reproducible); by
+        default only the backstop of the module documentation, on CP-SAT's own time.
 
     Returns
     -------
@@ -132,8 +137,8 @@ def solve(
     ModelError
         If the model refers to unknown names or has impossible values.
     ParameterError
-        If ``time_limit`` is not positive, ``workers`` is below 1 or ``seed`` is
-        negative.
+        If ``time_limit`` or ``wall_limit`` is not positive, ``workers`` is below 1 or
+        ``seed`` is negative.
 
     Examples
     --------
@@ -148,12 +153,12 @@ def solve(
     ('optimal', 3.5)
     """
     model.check()
-    _check_parameters(time_limit, workers, seed)
+    _check_parameters(time_limit, workers, seed, wall_limit)
     clock = time.perf_counter()
-    budget = _Budget(time_limit, workers, deterministic)
     builder = Builder(model)
     if hint is not None and hint.status.has_solution:
         _hint_schedule(builder, hint)
+    budget = _Budget(time_limit, workers, deterministic, wall_limit, time.perf_counter() - clock)
     outcome = _lexicographic(builder, budget, workers, seed, log, export)
     conflict: tuple[Item, ...] = ()
     if outcome.status is SolveStatus.INFEASIBLE and explain:
@@ -230,10 +235,15 @@ def _lexicographic(
     return _Outcome(status, solution, tuple(stages), lower_bound)
 
 
-def _check_parameters(time_limit: float, workers: int, seed: int) -> None:
+def _check_parameters(
+    time_limit: float, workers: int, seed: int, wall_limit: float | None = None
+) -> None:
     """Reject solve parameters that CP-SAT would misread."""
-    if not isinstance(time_limit, int | float) or not math.isfinite(time_limit) or time_limit <= 0:
-        raise ParameterError(f"time_limit must be a positive number of seconds, not {time_limit!r}")
+    for name, value in (("time_limit", time_limit), ("wall_limit", wall_limit)):
+        if value is None and name == "wall_limit":
+            continue
+        if not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
+            raise ParameterError(f"{name} must be a positive number of seconds, not {value!r}")
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ParameterError(f"workers must be an integer >= 1, not {workers!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**31:
@@ -254,7 +264,14 @@ def _bound(builder: Builder, objective: Objective, bound: float) -> int | None:
 class _Budget:
     """The time left for the stages of one solve, deterministic and wall-clock."""
 
-    def __init__(self, time_limit: float, workers: int, deterministic: bool) -> None:
+    def __init__(
+        self,
+        time_limit: float,
+        workers: int,
+        deterministic: bool,
+        wall_limit: float | None,
+        building: float,
+    ) -> None:
         self.deterministic = deterministic
         self.limit = DETERMINISTIC_UNITS_PER_SECOND * time_limit
         self.wall_limit = time_limit
@@ -262,6 +279,10 @@ class _Budget:
             self.wall_limit = WALL_CLOCK_FACTOR * workers * time_limit + WALL_CLOCK_SLACK
         self.used_deterministic = 0.0
         self.used_wall = 0.0
+        if wall_limit is not None:
+            # The caller's cap is on the whole call: building the CP-SAT model counts.
+            self.wall_limit = min(self.wall_limit, wall_limit)
+            self.used_wall = building
 
     def spend(self, solver: cp_model.CpSolver) -> None:
         """Account for one finished CP-SAT run."""
