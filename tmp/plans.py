@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import random
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -40,8 +41,8 @@ from tmp.operations import OperationsModel, build_operations, human_idle_bound
 from tmp.scene import Scene
 from tmp.sequence import (
     COST_UNITS_PER_SECOND,
+    best_order,
     hint_for,
-    ordered_operations,
     plan_order,
     why_no_order,
 )
@@ -49,12 +50,24 @@ from tmp.sequence import (
 ENUMERATE_LIMIT = 64
 """int: Tasks with at most this many recipes are ranked by scheduling every recipe."""
 
-ORDER_SHARE = 0.2
+ORDER_SHARE = 0.1
 """float: The share of a plan's time limit (choose) for the placement order search."""
 
-SCHEDULE_SHARE = 0.3
-"""float: The share for scheduling the recipe found in its order; the rest goes to the
-whole model (hosts and anchor free), hinted with that schedule."""
+SCHEDULE_SHARE = 0.2
+"""float: The share for scheduling the recipe found: half for a better order of it
+(greedy schedules, at most ORDER_TRIES), half for CP-SAT in the best order. The rest
+goes to the whole model (hosts and anchor free), hinted with that schedule. The plan's
+time limit is also a cap on its wall-clock time (a search it stops is not
+reproducible)."""
+
+ORDER_TRIES = 200
+"""int: Orders of the recipe found that are scheduled greedily in search of a better one."""
+
+CHECK_SHARE = 0.05
+"""float: The share of a plan's wall-clock cap kept for reading and validating schedules."""
+
+MIN_WALL = 1.0
+"""float: The least wall-clock seconds the whole model gets, even past the plan's limit."""
 
 
 @dataclass(frozen=True)
@@ -264,6 +277,7 @@ def _rank_enumerated(
 def _rank_chosen(
     task, design, scene, rules, top, time_limit, workers, seed, say, first, sample, deterministic
 ) -> Ranking:
+    clock = time.perf_counter()  # each plan's wall clock; the first's counts the model
     group = automorphisms(design)
     checked = bool(rules) or task.parts_mode == "manual"
     domains = host_domains(task, design, rules) if checked else None
@@ -291,23 +305,35 @@ def _rank_chosen(
             f"{order.cost / COST_UNITS_PER_SECOND:.1f} s), anchor {order.anchor}"
         )
         recipe = build_recipe(design, dict(order.hosts))
-        ordered = _with_bound(ordered_operations(task, design, scene, recipe, order.order))
+        anchored = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
+        half = SCHEDULE_SHARE * time_limit / 2
+        placed, ordered, start = best_order(
+            anchored, order.order, ORDER_TRIES, seed, clock + ORDER_SHARE * time_limit + half
+        )
+        ordered = _with_bound(ordered)
         fixed = solve(
             ordered.model,
-            time_limit=SCHEDULE_SHARE * time_limit,
+            time_limit=half,
             workers=workers,
             seed=seed,
             deterministic=deterministic,
+            hint=start,
             explain=False,
+            wall_limit=half,
         )
         solved += 1
         found: list[tuple[OperationsModel, Schedule, Recipe]] = []
         hint = None
-        if fixed.status.has_solution:
-            _check(ordered, fixed)
-            found.append((ordered, fixed, recipe))
-            hint = hint_for(base, fixed, recipe, order.order)
-            say(f"{task.name}: in that order: {fixed.status}, makespan {fixed.makespan}")
+        for s in (start, fixed):
+            if s is not None and s.status.has_solution:
+                _check(ordered, s)
+                found.append((ordered, s, recipe))
+        if found:
+            hint = hint_for(base, min(found, key=lambda f: f[1].makespan)[1], recipe, placed)
+            say(
+                f"{task.name}: in that order: greedy {start and start.makespan}, "
+                f"CP-SAT {fixed.status} {fixed.makespan}"
+            )
         # The whole model, hosts and anchor free, from that schedule: a better plan or a
         # bound over every recipe not excluded.
         model = replace(
@@ -321,6 +347,9 @@ def _rank_chosen(
             deterministic=deterministic,
             hint=hint,
             explain=False,
+            wall_limit=max(
+                (1 - CHECK_SHARE) * time_limit - (time.perf_counter() - clock), MIN_WALL
+            ),
         )
         solved += 1
         if whole.status.has_solution:
@@ -356,6 +385,7 @@ def _rank_chosen(
             f"{task.name}: plan {len(plans)}: {s.status}, makespan {s.makespan}, bound {s.lower_bound}"
         )
         # The next plan comes from another strategy: exclude every image of this recipe.
+        clock = time.perf_counter()
         images = {tuple(sorted(act(sigma, hosts).items())) for sigma in group}
         for image in sorted(images):
             img = dict(image)

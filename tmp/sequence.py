@@ -7,13 +7,16 @@ makes every assembly with the neighbours already there, along one approach direc
 to the schedule of every operation, so it is solved first and apart, by clingo
 (:func:`asp.sequence.find_order`), from the mating rules of the operations model and
 the human's work for each host (the cheapest recipe first). The schedule of the recipe
-found, with its anchor and its order fixed, then comes quickly from CP-SAT
-(:func:`ordered_operations`), and serves as a hint to the model where the hosts and
-the anchor are free (:func:`hint_for`).
+found, with its anchor and its order fixed (:func:`in_order`), comes at once from a
+greedy scheme (:func:`greedy_for`), which also scores other orders of the recipe for a
+better one (:func:`best_order`); CP-SAT improves it, and it serves as a hint to the
+model where the hosts and the anchor are free (:func:`hint_for`).
 """
 
 from __future__ import annotations
 
+import random
+import time
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -23,8 +26,8 @@ from asp.recipes import Recipe
 from asp.sequence import HostCost, Mating, Order, find_order
 from asp.task import Task
 from cpsat import Precedence, Schedule
-from tmp.operations import OperationsModel, build_operations
-from tmp.scene import Scene
+from cpsat.greedy import greedy_schedule
+from tmp.operations import OperationsModel
 
 COST_UNITS_PER_SECOND = 100
 """int: Host costs go to clingo as integers: human seconds in hundredths."""
@@ -124,16 +127,10 @@ def why_no_order(om: OperationsModel, order: Order) -> str:
     )
 
 
-def ordered_operations(
-    task: Task, design: Design, scene: Scene, recipe: Recipe, order: Sequence[str]
-) -> OperationsModel:
-    """The operations model of ``recipe`` with its elements placed in ``order``.
-
-    The first element is the anchor; every other element moves after the previous one
-    is in place (its move, or the anchor's transfer into the object), so every order
-    literal of the model is decided.
-    """
-    om = build_operations(task, design, scene, recipe, anchors=(order[0],))
+def in_order(om: OperationsModel, order: Sequence[str]) -> OperationsModel:
+    """A recipe's operations model, its anchor ``order[0]``, with its elements placed
+    in ``order``: every element moves after the previous one is in place (its move, or
+    the anchor's transfer into the object), so every order literal is decided."""
     placement = {i.element: i.id for i in om.info if i.kind == "move"}
     placement[order[0]] = next(
         i.id
@@ -144,14 +141,57 @@ def ordered_operations(
         Precedence(placement[a], placement[b], reason=f"{b} is placed after {a} (the order chosen)")
         for a, b in zip(order, order[1:], strict=False)
     )
-    model = replace(om.model, precedences=(*om.model.precedences, *chain))
-    return replace(om, model=model)
+    return replace(om, model=replace(om.model, precedences=(*om.model.precedences, *chain)))
+
+
+def is_order(om: OperationsModel, order: Sequence[str]) -> bool:
+    """Whether a recipe's elements can be placed in ``order``: each after a neighbour,
+    none while a forbidden pair of its neighbours is in place."""
+    neighbours = dict(om.neighbours)
+    placed = {order[0]}
+    for e in order[1:]:
+        if placed.isdisjoint(neighbours[e]) or any(
+            r.element == e and placed.issuperset(r.neighbours) for r in om.mating
+        ):
+            return False
+        placed.add(e)
+    return True
+
+
+def best_order(
+    om: OperationsModel, order: Sequence[str], tries: int, seed: int, deadline: float
+) -> tuple[tuple[str, ...], OperationsModel, Schedule | None]:
+    """A better order for a recipe (``om``, its anchor ``order[0]``) by hill climbing.
+
+    A step moves one element (not the anchor) elsewhere in the order; a valid order
+    whose greedy schedule (:func:`greedy_for`) is no longer replaces the current one.
+    ``tries`` valid orders are scheduled, with ``random.Random(seed)``, or fewer when
+    ``time.perf_counter()`` passes ``deadline``. Returns the order, its model and its
+    greedy schedule (None when the greedy scheme gets stuck).
+    """
+    rng = random.Random(seed)
+    best = tuple(order)
+    best_om = in_order(om, best)
+    best_s = greedy_for(best_om, best)
+    done = 0
+    while done < tries and best_s is not None and time.perf_counter() < deadline:
+        i, j = rng.randrange(1, len(best)), rng.randrange(1, len(best))
+        trial = list(best)
+        trial.insert(j, trial.pop(i))
+        if i == j or not is_order(om, trial):
+            continue
+        done += 1
+        trial_om = in_order(om, trial)
+        s = greedy_for(trial_om, trial)
+        if s is not None and s.makespan <= best_s.makespan:
+            best, best_om, best_s = tuple(trial), trial_om, s
+    return best, best_om, best_s
 
 
 def hint_for(
     base: OperationsModel, schedule: Schedule, recipe: Recipe, order: Sequence[str]
 ) -> Schedule:
-    """``schedule`` (of :func:`ordered_operations`) with the choices of ``base`` filled in.
+    """``schedule`` (of :func:`in_order`'s model) with the choices of ``base`` filled in.
 
     ``base`` has the hosts as choices: each gets the recipe's host, each element the
     first neighbour placed before it as the one it follows, and an element without a
@@ -177,3 +217,31 @@ def hint_for(
         elif kind == "route":
             chosen[choice.name] = "spot"
     return replace(schedule, choices=tuple(sorted(chosen.items())))
+
+
+def greedy_for(om: OperationsModel, order: Sequence[str]) -> Schedule | None:
+    """A first schedule of :func:`in_order`'s model, at once (cpsat.greedy).
+
+    Elements that may go straight from storage do; the order literals take the values
+    the order gives them. Operations are taken element by element in the order: an
+    element's build, then its move and hold, then the assemblies its move makes.
+    """
+    rank = {e: k for k, e in enumerate(order)}
+    choices = {c.name: c.options[0] for c in om.model.choices if len(c.options) == 1}
+    choices.update({c.name: "direct" for c in om.model.choices if c.name.startswith("route:")})
+    element = {i.id: i.element for i in om.info}
+    orders = {o.name: rank[element[o.before]] < rank[element[o.after]] for o in om.model.orders}
+    mover = {
+        a.id: max((a.host or "", a.other), key=lambda e: rank.get(e, -1)) for a in om.assemblies
+    }
+    index = {op.id: k for k, op in enumerate(om.model.operations)}
+
+    def priority(op_id: str) -> tuple[int, int]:
+        meaning = om.op(op_id)
+        if meaning.assembly is not None:
+            group = 3 * rank[mover[meaning.assembly]] + 2
+        else:
+            group = 3 * rank[meaning.element] + (meaning.kind in ("move", "hold"))
+        return group, index[op_id]
+
+    return greedy_schedule(om.model, choices, orders, priority)

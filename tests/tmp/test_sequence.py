@@ -4,6 +4,7 @@ method built on them."""
 from __future__ import annotations
 
 import itertools
+import math
 import random
 from dataclasses import replace
 from functools import cache
@@ -20,9 +21,12 @@ from tmp.plans import rank
 from tmp.scene import load_scene
 from tmp.sequence import (
     COST_UNITS_PER_SECOND,
+    best_order,
+    greedy_for,
     hint_for,
     host_costs,
-    ordered_operations,
+    in_order,
+    is_order,
     plan_order,
 )
 
@@ -33,6 +37,10 @@ SCENE = load_scene()
 def _load(name: str):
     task = load_task(ROOT / "tasks" / f"{name}.yaml")
     return task, derive_designs(task).designs[0]
+
+
+def _ordered(task, design, recipe, order):
+    return in_order(build_operations(task, design, SCENE, recipe, anchors=(order[0],)), order)
 
 
 def _neighbours(design, hosts: dict[str, str]) -> dict[str, set[str]]:
@@ -91,6 +99,7 @@ def test_orders_agree_with_brute_force(name: str) -> None:
         assert (order.status == "optimal") == _has_order(elements, om.mating, neighbours)
         if order.status != "optimal":
             continue
+        assert is_order(om, order.order) and not is_order(om, order.order[::-1])
         assert dict(order.hosts) == hosts and sorted(order.order) == sorted(elements)
         for k, e in enumerate(order.order[1:], 1):
             placed = set(order.order[:k])
@@ -126,9 +135,9 @@ def test_costs_are_the_human_work() -> None:
     om = build_operations(task, design, SCENE)
     order = plan_order(task, design, om)
     recipe = build_recipe(design, dict(order.hosts))
-    ordered = ordered_operations(task, design, SCENE, recipe, order.order)
-    s = solve(ordered.model, time_limit=5)
-    assert s.status.has_solution and not validate(ordered.model, s)
+    ordered = _ordered(task, design, recipe, order.order)
+    s = greedy_for(ordered, order.order)
+    assert s is not None and not validate(ordered.model, s)
     human = sum(op.seconds for op in s.operations if "operator" in op.agents)
     holds = sum(op.seconds for op in s.operations if op.kind == "hold")
     assert order.cost is not None
@@ -154,8 +163,8 @@ def test_ordered_schedule_and_hint() -> None:
     base = build_operations(task, design, SCENE)
     order = plan_order(task, design, base)
     recipe = build_recipe(design, dict(order.hosts))
-    ordered = ordered_operations(task, design, SCENE, recipe, order.order)
-    s = solve(ordered.model, time_limit=5)
+    ordered = _ordered(task, design, recipe, order.order)
+    s = solve(ordered.model, time_limit=1)
     assert s.status.has_solution and not validate(ordered.model, s)
     assert s.choice("anchor") == order.anchor
     moves = [op.id for op in sorted(s.operations, key=lambda o: o.start) if op.kind == "move"]
@@ -164,6 +173,25 @@ def test_ordered_schedule_and_hint() -> None:
     assert not validate(own, _timed_orders(own, s))
     hint = hint_for(base, s, recipe, order.order)
     assert not validate(base.model, _timed_orders(base.model, hint))
+
+
+@pytest.mark.parametrize("name", ["table", "shelf", "chair", "console"])
+def test_greedy_and_better_orders(name: str) -> None:
+    """The greedy schedule of an order is valid, and hill climbing over the recipe's
+    orders keeps valid orders and never makes it longer (the console without its
+    layout, so without mating rules: the size of the problem with an order)."""
+    task, design = _load(name)
+    if name == "console":
+        task = replace(task, layout=None)
+    order = plan_order(task, design, build_operations(task, design, SCENE), timeout=2)
+    assert order.status in ("optimal", "found")
+    recipe = build_recipe(design, dict(order.hosts))
+    anchored = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
+    first = greedy_for(in_order(anchored, order.order), order.order)
+    assert first is not None and not validate(in_order(anchored, order.order).model, first)
+    better, om, s = best_order(anchored, order.order, 20, 0, math.inf)
+    assert is_order(anchored, better) and better[0] == order.anchor
+    assert s is not None and s.makespan <= first.makespan and not validate(om.model, s)
 
 
 def test_console_has_no_order() -> None:
