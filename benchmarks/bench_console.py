@@ -40,6 +40,9 @@ from tmp.scene import load_scene
 from tmp.sequence import plan_order
 
 ROOT = Path(__file__).resolve().parent.parent
+ORDER_CHECK = 5.0
+"""Seconds for clingo's order check of one random recipe: it proves there is none in
+about a second; with an order, it stops at the first good one it has by then."""
 
 
 def plan_figures(plan) -> tuple[dict[str, float], float]:
@@ -96,7 +99,7 @@ def random_recipes(task, design, scene, n: int, per_recipe: float, seed: int) ->
         }
         recipe = build_recipe(design, hosts)
         om = build_operations(task, design, scene, recipe)
-        order = plan_order(task, design, om, timeout=per_recipe)
+        order = plan_order(task, design, om, timeout=ORDER_CHECK)
         orders[order.status] += 1
         model = replace(om.model, known_lower_bound=human_idle_bound(om))
         s = solve(
