@@ -164,9 +164,9 @@ def _parser() -> _Parser:
     v.add_argument(
         "--max-recipes",
         type=_positive,
-        default=None,
+        default=30,
         metavar="N",
-        help="schedule at most N recipes (enumerate); the ranking then says what is unproven",
+        help="schedule at most N recipes (enumerate; default 30); the ranking says what is unproven",
     )
     v.add_argument("--design", type=_positive, default=None, metavar="N")
     v.set_defaults(run=_cmd_solve)
