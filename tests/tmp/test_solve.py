@@ -126,3 +126,25 @@ def test_ramp_up_bound_is_sound() -> None:
             assert ramped <= plain.makespan + 1e-9
             sharper += ramped > human_idle_bound(om)
     assert sharper >= 2
+
+
+def test_branch_and_bound_ranking_equals_scheduling_every_recipe() -> None:
+    """The best-first ranking (pruning by bounds, skipping mirror images) gives the same
+    best strategies as scheduling every recipe of the tiny task to optimality."""
+    from tmp.plans import rank, schedule_one
+
+    task = load_task(ROOT / "tasks" / "tiny" / "two_designs.yaml")
+    design = derive_designs(task).designs[0]
+    scene = load_scene()
+    best: dict[str, float] = {}
+    for recipe in enumerate_recipes(task, design, limit=0).recipes:
+        result = schedule_one(task, design, scene, recipe, 10, 1, 0)
+        assert result is not None
+        s = result[1]
+        if s.makespan is not None:
+            assert str(s.status) == "optimal"
+            best[recipe.strategy] = min(best.get(recipe.strategy, s.makespan), s.makespan)
+    ranking = rank(task, design, scene, top=2, time_limit=10)
+    assert ranking.proven and ranking.method == "enumerate"
+    assert [p.makespan for p in ranking.plans] == sorted(best.values())[:2]
+    assert all(best[p.strategy] == p.makespan for p in ranking.plans)
