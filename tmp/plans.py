@@ -132,9 +132,10 @@ def _solve_anchor(
 
     Before that, the human-side bound is sharpened with the ramp-up idle
     (tmp.operations.ramp_up_idle), which may close the gap at once. Breaking symmetries
-    first would make good schedules harder to find; once one is in hand, its canonical image (tmp.symmetry) is the hint of the second solve, which
-    only has to refute the mirror images of one schedule per orbit. Both bounds are
-    bounds of the same optimum: the better is kept.
+    first would make good schedules harder to find; once one is in hand, its canonical
+    image (tmp.symmetry) is the hint of the second solve, which only has to refute the
+    mirror images of one schedule per orbit. Both bounds are bounds of the same
+    optimum: the better is kept.
     """
     s = solve(
         om.model,
