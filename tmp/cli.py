@@ -519,6 +519,7 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
             "task": task.name,
             "recipe": recipe.id,
             "sequential": result.sequential,
+            "reason": result.reason,
             **sched.to_dict(timing=False),
         }
         print(dumps_json(doc), end="")
@@ -530,7 +531,11 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
 def _print_schedule(task: Any, recipe: Any, result: Any) -> None:
     s = result.schedule
     if not s.status.has_solution:
-        why = "; ".join(str(c) for c in s.conflict) or "no schedule found within the time limit"
+        why = (
+            result.reason
+            or "; ".join(str(c) for c in s.conflict)
+            or "no schedule found within the time limit"
+        )
         print(f"{task.name} recipe {recipe.id}: {s.status}: {why}")
         return
     print(

@@ -104,6 +104,7 @@ class Scheduled:
     schedule: Schedule
     violations: tuple[str, ...]
     sequential: float  # the sum of the durations of the scheduled operations
+    reason: str = ""  # why there is no schedule, when no placement order exists
 
 
 def schedule_recipe(
@@ -116,8 +117,20 @@ def schedule_recipe(
     seed: int = 0,
     deterministic: bool = True,
 ) -> Scheduled:
-    """Schedule one recipe (tmp.plans.schedule_one) and validate the result."""
-    from tmp.plans import schedule_one
+    """Schedule one recipe (tmp.plans.schedule_one) and validate the result.
+
+    A recipe with no placement order under the mating rules (tmp.sequence, clingo) has
+    no schedule; that is found out first, in about a second, and said in words.
+    """
+    from tmp.operations import build_operations
+    from tmp.plans import no_schedule, schedule_one
+    from tmp.sequence import plan_order, why_no_order
+
+    whole = build_operations(task, design, scene, recipe)
+    order = plan_order(task, design, whole, timeout=time_limit)
+    if order.status == "none":
+        empty = no_schedule(whole.model, seed, workers, time_limit)
+        return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))
 
     result = schedule_one(task, design, scene, recipe, time_limit, workers, seed, deterministic)
     assert result is not None  # without a cutoff there is always a result

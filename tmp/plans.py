@@ -37,7 +37,7 @@ from asp.recipes import (
 )
 from asp.strategies import act, automorphisms, strategy_id
 from asp.task import Task
-from cpsat import Forbidden, Guard, Schedule, SolveStatus, solve, validate
+from cpsat import Forbidden, Guard, Schedule, SchedulingModel, SolveStatus, solve, validate
 from tmp.operations import OperationsModel, build_operations, human_idle_bound, ramp_up_idle
 from tmp.scene import Scene
 from tmp.sequence import (
@@ -116,6 +116,29 @@ def _with_bound(om: OperationsModel) -> OperationsModel:
     if bound <= 0:
         return om
     return replace(om, model=replace(om.model, known_lower_bound=bound))
+
+
+def no_schedule(model: SchedulingModel, seed: int, workers: int, time_limit: float) -> Schedule:
+    """The result for a model proven to have no schedule without solving it (clingo
+    found no placement order)."""
+    return Schedule(
+        status=SolveStatus.INFEASIBLE,
+        makespan=None,
+        lower_bound=0.0,
+        gap=None,
+        wall_time=0.0,
+        deterministic_time=0.0,
+        agents=model.agents,
+        choices=(),
+        orders=(),
+        operations=(),
+        spans=(),
+        objectives=(),
+        conflict=(),
+        seed=seed,
+        workers=workers,
+        time_limit=float(time_limit),
+    )
 
 
 def _solve_anchor(
@@ -232,6 +255,10 @@ def schedule_one(
         if any(mirror(design, recipe, models[x], recipe, om, (x, a)) for x in solved):
             continue
         solved.append(a)
+        if plan_order(task, design, om, timeout=time_limit).status == "none":
+            # Proven by clingo: no placement order with this anchor.
+            last = no_schedule(om.model, seed, workers, time_limit)
+            continue
         s = last = _solve_anchor(design, recipe, om, a, time_limit, workers, seed, deterministic)
         closed &= s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE)
         if s.status == SolveStatus.INFEASIBLE:

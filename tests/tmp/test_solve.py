@@ -148,3 +148,13 @@ def test_branch_and_bound_ranking_equals_scheduling_every_recipe() -> None:
     assert ranking.proven and ranking.method == "enumerate"
     assert [p.makespan for p in ranking.plans] == sorted(best.values())[:2]
     assert all(best[p.strategy] == p.makespan for p in ranking.plans)
+
+
+def test_a_recipe_without_placement_order_is_explained_at_once(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The console's first recipe cannot be placed with single straight moves: exit 1,
+    and the reason names the elements and the approach directions, without CP-SAT."""
+    assert main(["schedule", str(ROOT / "tasks" / "console.yaml"), "-q"]) == 1
+    out = capsys.readouterr().out
+    assert "placement order" in out and "needs the approach" in out
