@@ -3,7 +3,8 @@
 A schedule exists only if the elements can be placed one after another so that every
 element but the first (the anchor) moves after at least one of its neighbours is in
 place and breaks none of its mating rules (pairs of neighbours in place that need
-different approach directions). clingo (``sequence.lp``, loaded with ``recipes.lp``
+different approach directions; where a slot admits several, an approach is chosen
+per element and each rule forbids one approach while a neighbour is in place). clingo (``sequence.lp``, loaded with ``recipes.lp``
 and the user's rules, so the hosts form a recipe the rules allow) searches the hosts,
 the anchor and the order together, minimising what the hosts cost; it proves in well
 under a second that the console has no such order at all, which a scheduler searching
@@ -18,7 +19,7 @@ core of failed assumptions, shrunk by deletion while time allows.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,11 +31,14 @@ from asp.task import Task
 
 @dataclass(frozen=True)
 class Mating:
-    """``mover`` may not move while all of ``others`` are in place, under ``hosts``."""
+    """``mover`` may not move while all of ``others`` are in place, under ``hosts``
+    (and, when ``approach`` is given, while it moves along that approach: a mover with
+    such rules takes one approach among those its rules name)."""
 
     mover: str
     others: tuple[str, ...]  # one or two elements
     hosts: tuple[tuple[str, str], ...] = ()  # (bracket, host) that must all hold
+    approach: str | None = None
 
 
 @dataclass(frozen=True)
@@ -79,12 +83,14 @@ def find_order(
     anchors: Sequence[str] | None = None,
     cuts: Sequence[Sequence[tuple[str, str]]] = (),
     timeout: float = 10.0,
+    units: Mapping[str, str] | None = None,
 ) -> Order:
     """The cheapest placement order under the rules (module docstring).
 
     ``candidates`` narrows each bracket's hosts (default: every component it joins),
     ``anchors`` the anchor, and each cut is a set of (bracket, host) that may not all
-    hold. ``timeout`` is wall-clock seconds for the search and, when there is no
+    hold. ``units`` maps each component of a flat to the flat (the element it is placed
+    with); the mating rules, the anchors and the order are over elements. ``timeout`` is wall-clock seconds for the search and, when there is no
     order, for shrinking the explanation.
 
     Raises
@@ -93,8 +99,11 @@ def find_order(
         When a rule file is missing, does not parse, or uses undefined predicates.
     """
     clock = time.perf_counter()
-    names = [n for n, _k, _c in design.components]
+    unit = dict(units or {})
+    components = [n for n, _k, _c in design.components]
+    names = list(dict.fromkeys(unit.get(n, n) for n in components))
     facts = [*recipe_facts(task, design), fact("steps", len(names))]
+    facts += [fact("unit", n, unit.get(n, n)) for n in components]
     for b, _t in design.brackets:
         joined = sorted({c.component for c in design.joined(b)})
         hosts = candidates[b] if candidates and b in candidates else joined
@@ -104,6 +113,8 @@ def find_order(
         first, second = rule.others[0], rule.others[-1]
         facts.append(fact("mating", i, rule.mover, first, second))
         facts += [fact("mating_host", i, b, h) for b, h in rule.hosts]
+        if rule.approach is not None:
+            facts.append(fact("mating_approach", i, rule.approach))
     for c in costs:
         facts += [
             fact("cost", c.bracket, c.host, c.at_spot),

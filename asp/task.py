@@ -116,7 +116,16 @@ class AttachSpec:
     attach_point: str
     bracket: str
     slot: str
-    insertion: Vec3  # the attach point's direction unless the configuration overrides it
+    # The directions along which the component may move to enter the slot, the first
+    # the main one: the attach point's unless the configuration overrides it. A slot
+    # open in several ways (a straight channel: across its mouth or along its axis)
+    # admits several.
+    insertions: tuple[Vec3, ...]
+
+    @property
+    def insertion(self) -> Vec3:
+        """The main insertion direction."""
+        return self.insertions[0]
 
 
 @dataclass(frozen=True)
@@ -299,6 +308,13 @@ class _Reader:
             word = "negative" if value < 0 else "too small"
             raise self.fail(where, f"{word} count {value} (at least {minimum})")
         return value
+
+    def directions(self, value: Any, where: str) -> tuple[Vec3, ...]:
+        """One unit direction ``[x, y, z]`` or a non-empty list of them."""
+        items = self.seq(value, where)
+        if items and all(isinstance(x, list) for x in items):
+            return tuple(self.vec3(x, f"{where}[{i}]", unit=True) for i, x in enumerate(items))
+        return (self.vec3(value, where, unit=True),)
 
     def vec3(self, value: Any, where: str, unit: bool = False) -> Vec3:
         items = self.seq(value, where)
@@ -617,9 +633,9 @@ def _configurations(
                     f"{aw}.slot", f"slot {b} {s} takes a {slot.takes}, not a {kind.shape} ({comp})"
                 )
             ins = (
-                r.vec3(adoc["insertion"], f"{aw}.insertion", unit=True)
+                r.directions(adoc["insertion"], f"{aw}.insertion")
                 if "insertion" in adoc
-                else ap.insertion
+                else (ap.insertion,)
             )
             specs.append(AttachSpec(aname, b, s, ins))
         if not specs:
@@ -823,7 +839,11 @@ def to_document(task: Task) -> dict[str, Any]:
                 s.attach_point: {
                     "bracket": s.bracket,
                     "slot": s.slot,
-                    "insertion": list(s.insertion),
+                    "insertion": (
+                        list(s.insertion)
+                        if len(s.insertions) == 1
+                        else [list(d) for d in s.insertions]
+                    ),
                 }
                 for s in c.attach
             },

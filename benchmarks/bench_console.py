@@ -8,12 +8,12 @@ Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--time-lim
    on the wall clock. With a plan: its makespan, its proven bound and the gap, and the
    plan's own agent loads and longest precedence chain, each checked against the
    bound. Without one: the reason.
-2. ``--recipes`` random recipes (each bracket on a component it joins, drawn with
-   ``random.Random(seed)``, as ``--sample`` does), each scheduled on its own: the
-   recipe's operations model with the anchor free, CP-SAT's portfolio on 2 workers
-   with a wall-clock limit of ``--per-recipe`` seconds. Counts feasible, infeasible and
-   timeout, and the best makespan; each recipe's placement order is also checked by
-   clingo (``tmp.sequence.plan_order``), which decides every recipe, as a cross-check.
+2. ``--recipes`` random recipes that have a placement order (``random_recipes``: the
+   cheapest under random host costs; uniform random hosts almost never have one),
+   each scheduled on its own by ``tmp.plans.schedule_by_order`` (clingo's order for
+   that recipe, greedy and CP-SAT in it, then the recipe's model with the anchor
+   free, hinted) in ``--per-recipe`` seconds on one worker. Reports the best makespan.
+   ``--time-limit 0`` skips part 1.
 
 ``--no-layout`` drops the layout after the design is derived: no insertion
 directions, so no mating rules. A what-if, not the task: it shows how the rest of
@@ -31,13 +31,14 @@ from pathlib import Path
 
 from asp.design import derive_designs
 from asp.recipes import build_recipe
+from asp.sequence import HostCost, find_order
 from asp.task import load_task
-from cpsat import solve, validate
+from cpsat import validate
 from tmp.operations import build_operations, human_idle_bound
 from tmp.outputs import waits_for
-from tmp.plans import rank
+from tmp.plans import rank, schedule_by_order
 from tmp.scene import load_scene
-from tmp.sequence import plan_order
+from tmp.sequence import mating_of
 
 ROOT = Path(__file__).resolve().parent.parent
 ORDER_CHECK = 5.0
@@ -48,7 +49,9 @@ about a second; with an order, it stops at the first good one it has by then."""
 def plan_figures(plan) -> tuple[dict[str, float], float]:
     """The plan's own loads (busy seconds per agent) and its longest precedence chain."""
     s = plan.schedule
-    loads = {a.name: sum(op.seconds for op in s.operations if a.name in op.agents) for a in s.agents}
+    loads = {
+        a.name: sum(op.seconds for op in s.operations if a.name in op.agents) for a in s.agents
+    }
     after = waits_for(plan.operations, s)
     finish: dict[str, float] = {}
     # What an operation waits for ends before it starts, so by start time is topological.
@@ -87,51 +90,65 @@ def solve_60(task, design, scene, time_limit: float) -> None:
 
 
 def random_recipes(task, design, scene, n: int, per_recipe: float, seed: int) -> None:
+    """``n`` random recipes that have a placement order, each scheduled on its own.
+
+    Uniform random hosts almost never give the console a placement order, so each
+    recipe is the cheapest one clingo finds (``asp.sequence.find_order``, the whole
+    model's mating rules and flat cuts) under random costs per (bracket, host), drawn
+    with ``random.Random(seed)``; repeats are skipped.
+    """
     rng = random.Random(seed)
+    base = build_operations(task, design, scene)
+    anchors = next(c.options for c in base.model.choices if c.name == "anchor")
     counts: Counter[str] = Counter()
-    orders: Counter[str] = Counter()
+    seen: set[tuple] = set()
     best = None
     t0 = time.perf_counter()
-    for i in range(n):
-        hosts = {
-            b: rng.choice(sorted({c.component for c in design.joined(b)}))
-            for b, _t in design.brackets
-        }
-        recipe = build_recipe(design, hosts)
-        om = build_operations(task, design, scene, recipe)
-        order = plan_order(task, design, om, timeout=ORDER_CHECK)
-        orders[order.status] += 1
-        model = replace(om.model, known_lower_bound=human_idle_bound(om))
-        s = solve(
-            model,
-            time_limit=per_recipe,
-            workers=2,
-            seed=seed,
-            deterministic=False,
-            explain=False,
+    draws = 0
+    while sum(counts.values()) < n and draws < 10 * n:
+        draws += 1
+        costs = []
+        for b, hs in base.candidates:
+            for h in hs:
+                c = rng.randrange(1000)
+                costs.append(HostCost(b, h, c, c))
+        order = find_order(
+            task,
+            design,
+            mating_of(base),
+            costs,
+            candidates=dict(base.candidates),
+            anchors=anchors,
+            cuts=[c.hosts for c in base.cuts],
+            timeout=ORDER_CHECK,
+            units=dict(base.units),
         )
-        counts[str(s.status) if not s.status.has_solution else "feasible"] += 1
+        if order.status not in ("optimal", "found") or order.hosts in seen:
+            counts["repeat or no order"] += order.status in ("none", "unknown")
+            continue
+        seen.add(order.hosts)
+        recipe = build_recipe(design, dict(order.hosts))
+        result = schedule_by_order(task, design, scene, recipe, per_recipe, seed=seed)
+        if result is None:
+            counts["no order for the recipe alone"] += 1
+            continue
+        own, s = result
+        counts[str(s.status) if not s.status.has_solution else "scheduled"] += 1
         if s.status.has_solution:
-            assert not validate(model, s)
+            assert not validate(own.model, s)
             best = s.makespan if best is None else min(best, s.makespan)
-        # A proof of either kind must agree with the other solver.
-        assert not (s.status.has_solution and order.status == "none"), recipe.id
-        assert not (str(s.status) == "infeasible" and order.status != "none"), recipe.id
         print(
-            f"recipe {i + 1:3d} {recipe.id}: CP-SAT {s.status} ({s.wall_time:.1f} s), "
-            f"makespan {s.makespan}; placement order: {order.status}",
+            f"recipe {len(seen):3d} {recipe.id}: {s.status}, makespan {s.makespan}, "
+            f"bound {s.lower_bound}; best so far {best}",
             flush=True,
         )
     total = time.perf_counter() - t0
     print(
-        f"{n} random recipes, each scheduled on its own (anchor free, CP-SAT portfolio, 2 "
-        f"workers, {per_recipe:g} s wall each): feasible {counts['feasible']}, infeasible "
-        f"{counts['infeasible']}, timeout {counts['timeout']}; best makespan "
-        f"{'none' if best is None else f'{best:.1f} s'}; total {total:.1f} s",
-        flush=True,
-    )
-    print(
-        "placement orders (clingo): " + ", ".join(f"{k} {v}" for k, v in sorted(orders.items())),
+        f"{len(seen)} random recipes with a placement order ({draws} draws), each "
+        f"scheduled on its own (tmp.plans.schedule_by_order, {per_recipe:g} s each, one "
+        "worker): "
+        + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
+        + f"; best makespan {'none' if best is None else f'{best:.1f} s'}; total {total:.1f} s",
         flush=True,
     )
 
@@ -141,7 +158,7 @@ def main() -> None:
     ap.add_argument("--task", default="console")
     ap.add_argument("--time-limit", type=float, default=60.0)
     ap.add_argument("--recipes", type=int, default=100)
-    ap.add_argument("--per-recipe", type=float, default=20.0)
+    ap.add_argument("--per-recipe", type=float, default=30.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--no-layout", action="store_true", help="what-if: no mating rules")
     args = ap.parse_args()
@@ -150,7 +167,8 @@ def main() -> None:
     if args.no_layout:
         task = replace(task, layout=None)
     scene = load_scene()
-    solve_60(task, design, scene, args.time_limit)
+    if args.time_limit > 0:
+        solve_60(task, design, scene, args.time_limit)
     if args.recipes:
         random_recipes(task, design, scene, args.recipes, args.per_recipe, args.seed)
 

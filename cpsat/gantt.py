@@ -119,12 +119,18 @@ def plot_gantt(schedule: Schedule, *, title: str | None = None) -> Figure:
                     edgecolor="none",
                 )
             )
+        # Only what shows in this row: a long schedule has thousands of bars.
+        low, high = index * segment, (index + 1) * segment
         for op in schedule.operations:
+            if op.end < low or op.start > high:
+                continue
             text = _fit(op.label or op.id, op.seconds / per_inch)
             for agent in op.agents:
                 joint = len(op.agents) > 1
                 _bar(axes, row[agent], op.start, op.end, text, colours[op.kind], joint)
         for span in schedule.spans:
+            if span.end < low or span.start > high:
+                continue
             text = _fit(span.id, (span.end - span.start) / per_inch)
             _bar(axes, row[span.resource], span.start, span.end, text, "#9e9e9e", False)
         axes.set_yticks(range(len(lanes)), labels)

@@ -102,8 +102,8 @@ configurations:
     attach:
       corner_nw: {bracket: S90, slot: corner}
       corner_sw: {bracket: S90, slot: corner}
-      corner_ne: {bracket: S180, slot: edge, insertion: [0, 1, 0]}
-      corner_se: {bracket: S180, slot: edge, insertion: [0, -1, 0]}
+      corner_ne: {bracket: S180, slot: edge, insertion: [[0, 1, 0], [1, 0, 0]]}
+      corner_se: {bracket: S180, slot: edge, insertion: [[0, -1, 0], [1, 0, 0]]}
   - name: tower_middle
     component: panel_6x8
     recurrence: 2
@@ -118,24 +118,24 @@ configurations:
     attach:
       corner_nw: {bracket: T, slot: corner}
       corner_sw: {bracket: T, slot: corner}
-      corner_ne: {bracket: T180, slot: edge, insertion: [0, 1, 0]}
-      corner_se: {bracket: T180, slot: edge, insertion: [0, -1, 0]}
+      corner_ne: {bracket: T180, slot: edge, insertion: [[0, 1, 0], [1, 0, 0]]}
+      corner_se: {bracket: T180, slot: edge, insertion: [[0, -1, 0], [1, 0, 0]]}
   - name: span_bottom
     component: panel_6x16
     recurrence: 1
     attach:
-      corner_ne: {bracket: S180, slot: edge, insertion: [0, 1, 0]}
-      corner_nw: {bracket: S180, slot: edge, insertion: [0, 1, 0]}
-      corner_sw: {bracket: S180, slot: edge, insertion: [0, -1, 0]}
-      corner_se: {bracket: S180, slot: edge, insertion: [0, -1, 0]}
+      corner_ne: {bracket: S180, slot: edge, insertion: [[0, 1, 0], [1, 0, 0]]}
+      corner_nw: {bracket: S180, slot: edge, insertion: [[0, 1, 0], [-1, 0, 0]]}
+      corner_sw: {bracket: S180, slot: edge, insertion: [[0, -1, 0], [-1, 0, 0]]}
+      corner_se: {bracket: S180, slot: edge, insertion: [[0, -1, 0], [1, 0, 0]]}
   - name: span_top
     component: panel_6x16
     recurrence: 1
     attach:
-      corner_ne: {bracket: T180, slot: edge, insertion: [0, 1, 0]}
-      corner_nw: {bracket: T180, slot: edge, insertion: [0, 1, 0]}
-      corner_sw: {bracket: T180, slot: edge, insertion: [0, -1, 0]}
-      corner_se: {bracket: T180, slot: edge, insertion: [0, -1, 0]}
+      corner_ne: {bracket: T180, slot: edge, insertion: [[0, 1, 0], [1, 0, 0]]}
+      corner_nw: {bracket: T180, slot: edge, insertion: [[0, 1, 0], [-1, 0, 0]]}
+      corner_sw: {bracket: T180, slot: edge, insertion: [[0, -1, 0], [-1, 0, 0]]}
+      corner_se: {bracket: T180, slot: edge, insertion: [[0, -1, 0], [1, 0, 0]]}
   - name: outer_1
     component: dowel_6in
     recurrence: 4

@@ -511,8 +511,8 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
         atomic_write(
             args.gantt,
             gantt_bytes(
-                with_spots(result.operations, sched), fmt, f"{task.name} recipe {recipe.id}"
-            ),
+                with_spots(result.operations, sched), (fmt,), f"{task.name} recipe {recipe.id}"
+            )[fmt],
         )
     if args.json:
         doc = {
@@ -604,11 +604,9 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         out = Path(args.out)
         for plan in ranking.plans:
             title = f"{task.name} plan {plan.rank}: recipe {plan.recipe.id}, makespan {plan.makespan:.1f} s"
-            for fmt in ("png", "svg"):
-                atomic_write(
-                    out / f"plan_{plan.rank}.{fmt}",
-                    gantt_bytes(with_spots(plan.operations, plan.schedule), fmt, title),
-                )
+            charts = gantt_bytes(with_spots(plan.operations, plan.schedule), ("png", "svg"), title)
+            for fmt, data in charts.items():
+                atomic_write(out / f"plan_{plan.rank}.{fmt}", data)
             anchor = dict(plan.schedule.choices)["anchor"]
             from tmp.operations import build_operations
 

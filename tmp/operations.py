@@ -20,8 +20,11 @@ from __future__ import annotations
 import itertools
 import math
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
+from functools import cached_property
+
+import networkx as nx
 
 from asp.design import Design
 from asp.geometry import object_direction
@@ -72,6 +75,7 @@ class OpInfo:
     component: str | None = None  # the body transferred
     screw: str | None = None
     label: str = ""
+    host: str | None = None  # for an assembly made only under one host: that host
 
 
 @dataclass(frozen=True)
@@ -79,9 +83,18 @@ class MatingRule:
     """An order that would need an impossible move, forbidden with its reason."""
 
     element: str
-    neighbours: tuple[str, ...]
+    neighbours: tuple[str, ...]  # forbidden while all of these are in place
     reason: str
     hosts: tuple[tuple[str, str], ...] = ()  # (bracket, host) under which it applies
+    approach: str | None = None  # only when the element moves along this approach
+
+
+@dataclass(frozen=True)
+class HostCut:
+    """Hosts that may not all hold, and why (a flat that could not be joined)."""
+
+    hosts: tuple[tuple[str, str], ...]  # (bracket, host)
+    reason: str
 
 
 @dataclass(frozen=True)
@@ -94,7 +107,7 @@ class AssemblyInfo:
     host: str | None  # None when the host is a choice
     other: str
     attach_point: str
-    direction: Vec3 | None  # the other's insertion direction in the object frame
+    directions: tuple[Vec3, ...]  # the other's insertion directions, object frame; () if none
 
 
 @dataclass(frozen=True)
@@ -110,10 +123,24 @@ class OperationsModel:
     neighbours: tuple[tuple[str, tuple[str, ...]], ...]  # possible neighbours
     candidates: tuple[tuple[str, tuple[str, ...]], ...] = ()  # bracket -> its possible hosts
     spots: tuple[str, ...] = ()  # the scene's build spots, pooled as one resource
+    units: tuple[tuple[str, str], ...] = ()  # member of a flat -> the flat (its base)
+    cuts: tuple[HostCut, ...] = ()  # host choices under which a flat cannot be joined
+
+    def unit(self, component: str) -> str:
+        """The element a component is placed with: its flat, or itself."""
+        return self._unit_of.get(component, component)
 
     def op(self, op_id: str) -> OpInfo:
         """The meaning of one operation."""
-        return next(i for i in self.info if i.id == op_id)
+        return self._info_by_id[op_id]
+
+    @cached_property
+    def _info_by_id(self) -> dict[str, OpInfo]:
+        return {i.id: i for i in self.info}
+
+    @cached_property
+    def _unit_of(self) -> dict[str, str]:
+        return dict(self.units)
 
 
 def template_for(
@@ -168,7 +195,8 @@ def _angle(a: Vec3, b: Vec3) -> float:
 
 
 def _fmt(v: Vec3) -> str:
-    return "(" + ", ".join(f"{x:+.2f}" for x in v) + ")"
+    # round first so that a tiny negative never prints as -0.00
+    return "(" + ", ".join(f"{round(x, 2) + 0.0:+.2f}" for x in v) + ")"
 
 
 def assembly_id(bracket: str, component: str, attach_point: str) -> str:
@@ -213,6 +241,17 @@ def build_operations(
     configs = {c.name: c for c in task.configurations}
     conn_slot = {(c.bracket, c.component): (c.slot, c.attach_point) for c in design.connections}
     may_host = {e: [b for b, _t in design.brackets if e in cand[b]] for e in elements}
+    # Components that share one slot are joined at a build spot and placed as one flat
+    # (docs/operations.md, Flats): from here on "element" means a solo component or a
+    # flat, named by its base; members of a flat keep their own transfers and builds.
+    unit_of = flat_units(design)
+    members: dict[str, list[str]] = defaultdict(list)
+    for e in elements:
+        members[unit_of.get(e, e)].append(e)
+    elements = [e for e in elements if e in members]
+
+    def unit(c: str) -> str:
+        return unit_of.get(c, c)
 
     ops: list[Operation] = []
     info: list[OpInfo] = []
@@ -241,6 +280,7 @@ def build_operations(
         owner: tuple[str, str, str, str | None],
         place: str,
         snap: str,
+        host: str | None = None,
     ) -> list[str]:
         """Position and fasten each screw of one connection, after its snap; the screws
         of one connection are interchangeable, so they go in order (a sound symmetry
@@ -271,6 +311,7 @@ def build_operations(
                         bracket=bracket,
                         assembly=assembly,
                         screw=screw,
+                        host=host,
                         label=f"{verb} {screw} {place}",
                     ),
                 )
@@ -292,7 +333,10 @@ def build_operations(
     for x in sorted(cand):
         if len(cand[x]) > 1:
             choices.append(Choice(f"host:{x}", cand[x]))
-    anchor_options = tuple(anchors) if anchors is not None else tuple(elements)
+    # A flat is built at a spot: it is never the anchor.
+    anchor_options = tuple(
+        e for e in (anchors if anchors is not None else elements) if members.get(e) == [e]
+    )
     choices.append(Choice("anchor", anchor_options))
 
     # ------------------------------------------------------------- build sub-tasks
@@ -300,6 +344,7 @@ def build_operations(
     # anchor, in the object. While one element holds a spot nothing else is built
     # there, so the zone of "the spot where E is built" is E's own zone build:E.
     placed: dict[str, list[str]] = defaultdict(list)  # element -> ops that put it in place
+    bodies: dict[tuple[str, str], str] = {}  # (component, spot|object) -> its transfer
     bracket_snaps: dict[str, list[str]] = defaultdict(list)  # bracket -> its snaps on a host
     build_zones: list[str] = []
     for e in elements:
@@ -310,7 +355,7 @@ def build_operations(
         ]
         if e in anchor_options:
             variants.append(("object", (is_anchor,)))
-        forced = any(len(cand[x]) == 1 for x in may_host[e])
+        forced = len(members[e]) > 1 or any(len(cand[x]) == 1 for x in may_host[e])
         if not forced:
             # An element that may host nothing may go straight from storage: that
             # transfer is its move, counted once.
@@ -329,90 +374,94 @@ def build_operations(
             zone = "object" if loc == "object" else f"build:{e}"
             if zone != "object":
                 build_zones.append(zone)
-            body = add(
-                Operation(
-                    f"transfer:{e}@{loc}",
-                    "transfer",
-                    durations("transfer", where, component=kind),
-                    ("storage", zone),
-                    g,
-                    f"transfer {e}",
-                ),
-                OpInfo(
-                    f"transfer:{e}@{loc}",
-                    "transfer",
-                    f"build:{e}",
-                    e,
-                    where,
-                    component=e,
-                    label=f"transfer {e}",
-                ),
-            )
-            if loc == "object":
-                placed[e].append(body)
-            starts = [body]
-            ends.append(body)
-            for x in may_host[e]:
-                btype = design.type_of(x)
-                slot, _ap = conn_slot[(x, e)]
-                gx = (*g, *hosting(x, e))
-                at = f"{e}/{loc}"
-                tx = add(
+            starts: list[str] = []
+            for m in members[e]:
+                mkind = kind_of[m]
+                body = add(
                     Operation(
-                        f"transfer:{x}@{at}",
+                        f"transfer:{m}@{loc}",
                         "transfer",
-                        durations("transfer", where, bracket=btype, slot=slot),
+                        durations("transfer", where, component=mkind),
                         ("storage", zone),
-                        gx,
-                        f"transfer {x}",
+                        g,
+                        f"transfer {m}",
                     ),
                     OpInfo(
-                        f"transfer:{x}@{at}",
+                        f"transfer:{m}@{loc}",
                         "transfer",
-                        f"build:{e}",
-                        e,
+                        f"build:{m}",
+                        m,
                         where,
-                        bracket=x,
-                        label=f"transfer {x}",
+                        component=m,
+                        label=f"transfer {m}",
                     ),
                 )
-                starts.append(tx)
-                snap = add(
-                    Operation(
-                        f"snap:{x}@{at}",
-                        "snap",
-                        durations("snap", where, bracket=btype, slot=slot, component=kind),
-                        (zone,),
+                bodies[(m, loc)] = body
+                if loc == "object":
+                    placed[e].append(body)
+                starts.append(body)
+                ends.append(body)
+                for x in may_host[m]:
+                    btype = design.type_of(x)
+                    slot, _ap = conn_slot[(x, m)]
+                    gx = (*g, *hosting(x, m))
+                    at = f"{m}/{loc}"
+                    tx = add(
+                        Operation(
+                            f"transfer:{x}@{at}",
+                            "transfer",
+                            durations("transfer", where, bracket=btype, slot=slot),
+                            ("storage", zone),
+                            gx,
+                            f"transfer {x}",
+                        ),
+                        OpInfo(
+                            f"transfer:{x}@{at}",
+                            "transfer",
+                            f"build:{m}",
+                            m,
+                            where,
+                            bracket=x,
+                            label=f"transfer {x}",
+                        ),
+                    )
+                    starts.append(tx)
+                    snap = add(
+                        Operation(
+                            f"snap:{x}@{at}",
+                            "snap",
+                            durations("snap", where, bracket=btype, slot=slot, component=mkind),
+                            (zone,),
+                            gx,
+                            f"snap {x}",
+                        ),
+                        OpInfo(
+                            f"snap:{x}@{at}",
+                            "snap",
+                            f"build:{m}",
+                            m,
+                            where,
+                            bracket=x,
+                            label=f"snap {x} on {m}",
+                        ),
+                    )
+                    bracket_snaps[x].append(snap)
+                    prec += [
+                        Precedence(body, snap, reason=f"{m} is there before {x} is snapped on"),
+                        Precedence(tx, snap),
+                    ]
+                    ends.append(snap)
+                    ends += add_screws(
+                        x,
+                        f"@{at}",
+                        where,
+                        zone,
                         gx,
-                        f"snap {x}",
-                    ),
-                    OpInfo(
-                        f"snap:{x}@{at}",
-                        "snap",
-                        f"build:{e}",
-                        e,
-                        where,
-                        bracket=x,
-                        label=f"snap {x} on {e}",
-                    ),
-                )
-                bracket_snaps[x].append(snap)
-                prec += [
-                    Precedence(body, snap, reason=f"{e} is there before {x} is snapped on"),
-                    Precedence(tx, snap),
-                ]
-                ends.append(snap)
-                ends += add_screws(
-                    x,
-                    f"@{at}",
-                    where,
-                    zone,
-                    gx,
-                    (btype, slot, kind),
-                    (f"build:{e}", e, x, None),
-                    f"in {x}",
-                    snap,
-                )
+                        (btype, slot, mkind),
+                        (f"build:{m}", m, x, None),
+                        f"in {x}",
+                        snap,
+                    )
             if loc == "spot" and spots:
                 spans.append(
                     Span(
@@ -435,7 +484,12 @@ def build_operations(
                 f"move {e}",
             ),
             OpInfo(
-                f"move:{e}", "move", f"build:{e}", e, "object", label=f"move {e} into the object"
+                f"move:{e}",
+                "move",
+                f"build:{e}",
+                e,
+                "object",
+                label=f"move {_with(e, members[e])} into the object",
             ),
         )
         placed[e].append(move)
@@ -475,93 +529,180 @@ def build_operations(
     # ---------------------------------------------------------- assembly sub-tasks
     # A connection of bracket X to component C is an assembly unless C hosts X.
     asm_infos: list[AssemblyInfo] = []
-    requirements: dict[str, list[tuple[Vec3, str, tuple[Guard, ...], str]]] = defaultdict(list)
+    requirements: dict[str, list[_Requirement]] = defaultdict(list)
+    # flat -> (bracket, host, component, the component's insertion directions)
+    inner: dict[str, list[tuple[str, str, str, tuple[Vec3, ...]]]] = defaultdict(list)
     for conn in design.connections:
         x, c = conn.bracket, conn.component
         others = [h for h in cand[x] if h != c]
         if not others:
             continue
         aid = assembly_id(x, c, conn.attach_point)
-        direction = None
+        directions: tuple[Vec3, ...] = ()
         if c in placements:
             spec = next(
                 s for s in configs[config_of[c]].attach if s.attach_point == conn.attach_point
             )
-            direction = object_direction(placements[c], spec.insertion)
+            directions = tuple(object_direction(placements[c], d) for d in spec.insertions)
         fixed_host = others[0] if len(cand[x]) == 1 else None
         asm_infos.append(
-            AssemblyInfo(aid, x, conn.slot, fixed_host, c, conn.attach_point, direction)
+            AssemblyInfo(aid, x, conn.slot, fixed_host, c, conn.attach_point, directions)
         )
         btype = design.type_of(x)
         kind = kind_of[c]
-        ga = (~Guard.pick(f"host:{x}", c),) if c in cand[x] and len(cand[x]) > 1 else ()
-        snap = add(
-            Operation(
-                f"snap:{aid}",
-                "snap",
-                durations("snap", "object", bracket=btype, slot=conn.slot, component=kind),
-                ("object",),
-                ga,
-                f"snap {aid}",
-            ),
-            OpInfo(
-                f"snap:{aid}",
-                "snap",
-                f"assembly:{aid}",
-                fixed_host or c,
-                "object",
-                bracket=x,
-                assembly=aid,
-                label=f"snap {c}.{conn.attach_point} into {x}",
-            ),
-        )
-        for p in placed[c]:
-            prec.append(Precedence(p, snap, reason=f"{c} is in place before {aid} is snapped"))
-        for h in others:
-            for p in placed[h]:
-                prec.append(
-                    Precedence(
-                        p, snap, hosting(x, h), reason=f"{h} is in place before {aid} is snapped"
-                    )
+        if all(unit(h) != unit(c) for h in others):
+            ga = (~Guard.pick(f"host:{x}", c),) if c in cand[x] and len(cand[x]) > 1 else ()
+            variants_a = [("", others, ga)]
+        else:
+            # Some host is in c's flat (the assembly is made at its spot), some may not
+            # be: one candidate operation per host.
+            variants_a = [(f"@{h}", [h], hosting(x, h)) for h in others]
+        for suffix, hosts, ga in variants_a:
+            owner = fixed_host or (hosts[0] if suffix else c)
+            if unit(hosts[0]) == unit(c):
+                h = hosts[0]
+                e = unit(c)
+                zone = f"build:{e}"
+                snap = add(
+                    Operation(
+                        f"snap:{aid}{suffix}",
+                        "snap",
+                        durations(
+                            "snap", "build_spot", bracket=btype, slot=conn.slot, component=kind
+                        ),
+                        (zone,),
+                        ga,
+                        f"snap {aid}",
+                    ),
+                    OpInfo(
+                        f"snap:{aid}{suffix}",
+                        "snap",
+                        f"assembly:{aid}",
+                        owner,
+                        "build_spot",
+                        bracket=x,
+                        assembly=aid,
+                        label=f"snap {c}.{conn.attach_point} into {x} at the spot",
+                        host=h,
+                    ),
                 )
-        prec += [
-            Precedence(s, snap, reason=f"{x} is on its host before {aid}") for s in bracket_snaps[x]
-        ]
-        add_screws(
-            aid,
-            "",
-            "object",
-            "object",
-            ga,
-            (btype, conn.slot, kind),
-            (f"assembly:{aid}", fixed_host or c, x, aid),
-            f"at {aid}",
-            snap,
-        )
-        # The move that makes the assembly: the host's or the component's, whichever is later.
-        for h in others:
-            g = hosting(x, h)
-            for mover, other, sign in ((c, h, 1.0), (h, c, -1.0)):
-                if not scene.fixtures_hold:
-                    for p in placed[other]:
-                        prec.append(
-                            Precedence(
-                                f"hold:{mover}",
-                                f"snap:{aid}",
-                                (*g, literal(p, mover)),
-                                reason=f"{mover}'s move makes {aid}",
-                            )
+                prec += [
+                    Precedence(bodies[(c, "spot")], snap, reason=f"{c} is at the spot"),
+                    Precedence(bodies[(h, "spot")], snap, reason=f"{h} is at the spot"),
+                    *(
+                        Precedence(b, snap, reason=f"{x} is on its host before {aid}")
+                        for b in bracket_snaps[x]
+                    ),
+                ]
+                fastens = add_screws(
+                    aid,
+                    suffix,
+                    "build_spot",
+                    zone,
+                    ga,
+                    (btype, conn.slot, kind),
+                    (f"assembly:{aid}", owner, x, aid),
+                    f"at {aid}",
+                    snap,
+                    h,
+                )
+                prec += [
+                    Precedence(b, f"move:{e}", reason=f"{e} is joined before it moves")
+                    for b in (snap, *fastens)
+                ]
+                inner[e].append((x, h, c, directions))
+                continue
+            snap = add(
+                Operation(
+                    f"snap:{aid}{suffix}",
+                    "snap",
+                    durations("snap", "object", bracket=btype, slot=conn.slot, component=kind),
+                    ("object",),
+                    ga,
+                    f"snap {aid}",
+                ),
+                OpInfo(
+                    f"snap:{aid}{suffix}",
+                    "snap",
+                    f"assembly:{aid}",
+                    owner,
+                    "object",
+                    bracket=x,
+                    assembly=aid,
+                    label=f"snap {c}.{conn.attach_point} into {x}",
+                    host=hosts[0] if suffix else None,
+                ),
+            )
+            for p in placed[unit(c)]:
+                prec.append(Precedence(p, snap, reason=f"{c} is in place before {aid} is snapped"))
+            for h in hosts:
+                for p in placed[unit(h)]:
+                    prec.append(
+                        Precedence(
+                            p,
+                            snap,
+                            hosting(x, h),
+                            reason=f"{h} is in place before {aid} is snapped",
                         )
-                if direction is not None:
-                    d = tuple(sign * v for v in direction)
-                    requirements[mover].append((d, other, g, aid))  # type: ignore[arg-type]
+                    )
+            prec += [
+                Precedence(b, snap, reason=f"{x} is on its host before {aid}")
+                for b in bracket_snaps[x]
+            ]
+            add_screws(
+                aid,
+                suffix,
+                "object",
+                "object",
+                ga,
+                (btype, conn.slot, kind),
+                (f"assembly:{aid}", owner, x, aid),
+                f"at {aid}",
+                snap,
+                hosts[0] if suffix else None,
+            )
+            # The move that makes the assembly: the host's or the component's, whichever
+            # is later.
+            for h in hosts:
+                g = hosting(x, h)
+                for mover, other, sign in ((unit(c), unit(h), 1.0), (unit(h), unit(c), -1.0)):
+                    if not scene.fixtures_hold:
+                        for p in placed[other]:
+                            prec.append(
+                                Precedence(
+                                    f"hold:{mover}",
+                                    snap,
+                                    (*g, literal(p, mover)),
+                                    reason=f"{mover}'s move makes {aid}",
+                                )
+                            )
+                    if directions:
+                        ds = tuple(_scaled(d, sign) for d in directions)
+                        requirements[mover].append(_Requirement(ds, other, g, aid))
+
+    # A flat is joined at its spot in some order in which every member moves onto the
+    # members there along one approach: host choices that leave none are forbidden.
+    cuts: list[HostCut] = []
+    for e in elements:
+        if len(members[e]) > 1:
+            # the brackets that join two members, whichever their hosts
+            joining = {
+                x
+                for x, _t in design.brackets
+                if len({c.component for c in design.joined(x) if unit(c.component) == e}) > 1
+            }
+            cuts += _flat_cuts(e, members[e], inner[e], cand, joining)
+    for cut in cuts:
+        guards = tuple(Guard.pick(f"host:{x}", h) for x, h in cut.hosts if len(cand[x]) > 1)
+        if guards:
+            forbidden.append(Forbidden(guards, cut.reason))
 
     # ---------------------------------------------- moves after a neighbour, mating
     neighbours: dict[str, set[str]] = defaultdict(set)
     shared: dict[tuple[str, str], list[str]] = defaultdict(list)
     for x, hs in cand.items():
-        comps = sorted({c.component for c in design.joined(x)})
-        for h in hs:
+        comps = sorted({unit(c.component) for c in design.joined(x)})
+        for h in map(unit, hs):
             for c in comps:
                 if c != h:
                     neighbours[h].add(c)
@@ -610,7 +751,7 @@ def build_operations(
                         reason=f"{e} moves after its neighbour {n} is in place",
                     )
                 )
-            per_bracket = [[h for h in cand[x] if h not in (e, n)] for x in shared[(e, n)]]
+            per_bracket = [[h for h in cand[x] if unit(h) not in (e, n)] for x in shared[(e, n)]]
             if all(per_bracket):
                 for combo in itertools.product(*per_bracket):
                     guards = (
@@ -625,26 +766,45 @@ def build_operations(
                     )
 
     mating: list[MatingRule] = []
+
+    def forbid(rule: MatingRule, guards: tuple[Guard, ...]) -> None:
+        mating.append(rule)
+        for ps in itertools.product(*(placed[o] for o in rule.neighbours)):
+            lits = sorted({literal(p, rule.element) for p in ps}, key=str)
+            forbidden.append(Forbidden(tuple(dict.fromkeys((*guards, *lits))), rule.reason))
+
     for e in elements:
         reqs = requirements[e]
-        for i, (d1, o1, g1, a1) in enumerate(reqs):
-            for d2, o2, g2, a2 in reqs[i + 1 :]:
-                if a1 == a2 or _angle(d1, d2) <= MATING_TOLERANCE_DEG or _contradicts(g1, g2):
-                    continue
-                pair = (o1,) if o1 == o2 else tuple(sorted((o1, o2)))
+        if all(len(r.directions) == 1 for r in reqs):
+            # One direction each: a move is impossible exactly when two of them disagree.
+            for r1, r2 in _conflicting_pairs(reqs):
+                others = tuple(sorted({r1.other, r2.other}))
+                guards = tuple(dict.fromkeys((*r1.guards, *r2.guards)))
                 reason = (
-                    f"{e} cannot mate with {' and '.join(pair)} in one move: {a1} needs the approach "
-                    f"{_fmt(d1)}, {a2} needs {_fmt(d2)}"
+                    f"{e} cannot mate with {' and '.join(others)} in one move: {r1.assembly} "
+                    f"needs the approach {_fmt(r1.directions[0])}, {r2.assembly} needs "
+                    f"{_fmt(r2.directions[0])}"
                 )
-                hosts = tuple(
-                    dict.fromkeys((g.name[len("host:") :], g.option or "") for g in (*g1, *g2))
+                forbid(MatingRule(e, others, reason, _host_pairs(guards)), guards)
+            continue
+        # A slot open in several ways: sets of three or more can conflict whose pairs
+        # agree, so the move's approach is a choice, and each assembly forbids the
+        # approaches it does not admit while its other element is in place.
+        approaches = _distinct([d for r in reqs for d in r.directions])
+        if any(all(_admits(r, d) for r in reqs) for d in approaches):
+            continue
+        labels = [_fmt(d) for d in approaches]
+        choices.append(Choice(f"approach:{e}", tuple(labels)))
+        for r in reqs:
+            for d, label in zip(approaches, labels, strict=True):
+                if _admits(r, d):
+                    continue
+                reason = (
+                    f"{e} cannot approach along {label} with {r.other} in place: "
+                    f"{r.assembly} needs {_fmt_all(r.directions)}"
                 )
-                mating.append(MatingRule(e, pair, reason, hosts))
-                for p1 in placed[o1]:
-                    for p2 in placed[o2]:
-                        lits = {literal(p1, e), literal(p2, e)}
-                        guards = tuple(dict.fromkeys((*g1, *g2, *sorted(lits, key=str))))
-                        forbidden.append(Forbidden(guards, reason))
+                rule = MatingRule(e, (r.other,), reason, _host_pairs(r.guards), label)
+                forbid(rule, (Guard.pick(f"approach:{e}", label), *r.guards))
 
     agents = tuple(Agent(a.name, a.kind) for a in scene.agents)
     model = SchedulingModel(
@@ -673,13 +833,172 @@ def build_operations(
         tuple((e, tuple(sorted(neighbours[e]))) for e in elements),
         tuple(sorted(cand.items())),
         tuple(spots),
+        tuple(sorted(unit_of.items())),
+        tuple(cuts),
     )
 
 
-def _contradicts(g1: tuple[Guard, ...], g2: tuple[Guard, ...]) -> bool:
-    """Two host guards that cannot hold together (one bracket, two hosts)."""
+def flat_units(design: Design) -> dict[str, str]:
+    """The flats of a design: each component that shares one slot with another (the
+    abutting corners of two panels in a straight edge slot), mapped to its flat's
+    base, the member that shares slots with the most others (then the first by name).
+
+    Such components are joined at a build spot and placed as one: each of them alone
+    would have to slide into slots on opposite edges at once.
+    """
+    parent: dict[str, str] = {}
+
+    def root(c: str) -> str:
+        while parent.get(c, c) != c:
+            c = parent[c]
+        return c
+
+    partners: dict[str, set[str]] = defaultdict(set)
+    by_slot: dict[tuple[str, str], list[str]] = defaultdict(list)
+    for conn in design.connections:
+        by_slot[(conn.bracket, conn.slot)].append(conn.component)
+    for comps in by_slot.values():
+        for a, b in itertools.combinations(sorted(set(comps)), 2):
+            partners[a].add(b)
+            partners[b].add(a)
+            parent[root(a)] = root(b)
+    flats: dict[str, list[str]] = defaultdict(list)
+    for c in partners:
+        flats[root(c)].append(c)
+    out: dict[str, str] = {}
+    for group in flats.values():
+        base = min(group, key=lambda c: (-len(partners[c]), c))
+        out.update({c: base for c in group})
+    return out
+
+
+def _with(e: str, members: Sequence[str]) -> str:
+    rest = [m for m in members if m != e]
+    return f"{e} with {', '.join(rest)}" if rest else e
+
+
+def _flat_cuts(
+    flat: str,
+    members: Sequence[str],
+    inner: Sequence[tuple[str, str, str, tuple[Vec3, ...]]],
+    cand: dict[str, tuple[str, ...]],
+    joining: set[str],
+) -> list[HostCut]:
+    """The host choices of a flat's shared brackets under which it cannot be joined.
+
+    ``inner`` lists the assemblies the flat may make at its spot: (bracket, host,
+    component, the component's insertion directions). For each choice of hosts of
+    those brackets, the members must be connected by them and join in some order in
+    which each (after the first) moves onto the members there along one approach.
+    """
+    brackets = sorted(joining | {x for x, _h, _c, _d in inner})
+    cuts: list[HostCut] = []
+    for picks in itertools.product(*(cand[x] for x in brackets)):
+        host = dict(zip(brackets, picks, strict=True))
+        active = [(h, c, ds) for x, h, c, ds in inner if host[x] == h]
+        if not any(_joins_in_order(members, active, order) for order in _orders(members)):
+            joined = nx.Graph([(h, c) for h, c, _ds in active])
+            joined.add_nodes_from(members)
+            why = (
+                "no order of its members moves each onto the others along one approach"
+                if nx.is_connected(joined)
+                else "they do not join all its members"
+            )
+            reason = (
+                f"the flat {_with(flat, members)} cannot be joined at its spot with "
+                + ", ".join(f"{x} on {h}" for x, h in host.items())
+                + f": {why}"
+            )
+            cuts.append(HostCut(tuple(host.items()), reason))
+    return cuts
+
+
+def _orders(members: Sequence[str]) -> Iterator[tuple[str, ...]]:
+    return itertools.permutations(members)
+
+
+def _joins_in_order(
+    members: Sequence[str],
+    active: Sequence[tuple[str, str, tuple[Vec3, ...]]],
+    order: Sequence[str],
+) -> bool:
+    """Whether the members can join in ``order``: each after one it connects to, every
+    assembly with those already there made along one approach."""
+    there = {order[0]}
+    for m in order[1:]:
+        if not any((c == m and h in there) or (h == m and c in there) for h, c, _ds in active):
+            return False
+        reqs = [ds for h, c, ds in active if c == m and h in there and ds] + [
+            tuple(_scaled(d, -1.0) for d in ds)
+            for h, c, ds in active
+            if h == m and c in there and ds
+        ]
+        tries = [d for ds in reqs for d in ds] or [(0.0, 0.0, 1.0)]
+        if not any(
+            all(any(_angle(a, d) <= MATING_TOLERANCE_DEG for a in ds) for ds in reqs) for d in tries
+        ):
+            return False
+        there.add(m)
+    return True
+
+
+@dataclass(frozen=True)
+class _Requirement:
+    """What one assembly asks of its mover's move: an approach among ``directions``
+    (object frame) when ``other`` is in place, under the host ``guards``."""
+
+    directions: tuple[Vec3, ...]
+    other: str
+    guards: tuple[Guard, ...]
+    assembly: str
+
+
+def _admits(r: _Requirement, d: Vec3) -> bool:
+    return any(_angle(a, d) <= MATING_TOLERANCE_DEG for a in r.directions)
+
+
+def _conflicting_pairs(
+    reqs: Sequence[_Requirement],
+) -> list[tuple[_Requirement, _Requirement]]:
+    """The pairs of requirements (one direction each) that no one approach suits;
+    pairs of one assembly, or whose host guards contradict, never conflict."""
+    return [
+        (r1, r2)
+        for i, r1 in enumerate(reqs)
+        for r2 in reqs[i + 1 :]
+        if r1.assembly != r2.assembly
+        and not _admits(r1, r2.directions[0])
+        and not _contradicts(r1.guards, r2.guards)
+    ]
+
+
+def _distinct(ds: Sequence[Vec3]) -> list[Vec3]:
+    """The directions of ``ds`` in order, leaving out any within the tolerance of an
+    earlier one."""
+    out: list[Vec3] = []
+    for d in ds:
+        if all(_angle(d, o) > MATING_TOLERANCE_DEG for o in out):
+            out.append(d)
+    return out
+
+
+def _host_pairs(guards: Sequence[Guard]) -> tuple[tuple[str, str], ...]:
+    """The (bracket, host) picks of host guards."""
+    return tuple(dict.fromkeys((g.name[len("host:") :], g.option or "") for g in guards))
+
+
+def _scaled(v: Vec3, k: float) -> Vec3:
+    return (k * v[0], k * v[1], k * v[2])
+
+
+def _fmt_all(ds: Sequence[Vec3]) -> str:
+    return " or ".join(_fmt(d) for d in ds)
+
+
+def _contradicts(*gs: tuple[Guard, ...]) -> bool:
+    """Host guards that cannot hold together (one bracket, two hosts)."""
     picks = {}
-    for g in (*g1, *g2):
+    for g in itertools.chain(*gs):
         if g.option is not None and not g.negated:
             if picks.get(g.name, g.option) != g.option:
                 return True
@@ -752,12 +1071,16 @@ def human_idle_bound(om: OperationsModel, ramp: float = 0.0) -> float:
         # build[x][h]: the bracket's build operations on host h; asm[x][c]: its assembly to c.
         build: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
         asm: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
+        # asm_on[x][h]: assemblies of x made only when h hosts it (flats: one per host)
+        asm_on: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
         other = 0.0
         for op in model.operations:
             if op.id not in human or not _present_with(op, anchor):
                 continue
             meaning = om.op(op.id)
-            if meaning.assembly is not None:
+            if meaning.assembly is not None and meaning.host is not None:
+                asm_on[meaning.bracket or ""][meaning.host] += human[op.id]
+            elif meaning.assembly is not None:
                 c = meaning.assembly.split(":", 1)[1].rsplit(".", 1)[0]
                 asm[meaning.bracket or ""][c] += human[op.id]
             elif meaning.bracket is not None:
@@ -766,7 +1089,10 @@ def human_idle_bound(om: OperationsModel, ramp: float = 0.0) -> float:
                 other += human[op.id]
         load = other
         for x, hosts in cand.items():
-            load += min(build[x][h] + sum(v for c, v in asm[x].items() if c != h) for h in hosts)
+            load += min(
+                build[x][h] + asm_on[x][h] + sum(v for c, v in asm[x].items() if c != h)
+                for h in hosts
+            )
         others = [d for e, d in moves.items() if e != anchor]
         best = min(best, load / humans + head + (min(others) if others else 0.0))
     return 0.0 if best is math.inf else best
@@ -795,7 +1121,7 @@ def ramp_up_idle(om: OperationsModel, time_limit: float = 1.0) -> float:
             continue
         if op.guard or any(kinds.get(a, a) != "human" for o in op.options for a in o.agents):
             return 0.0  # spot work that may not happen, or not by the human alone
-        spot[meaning.element] += min(o.seconds for o in op.options)
+        spot[om.unit(meaning.element)] += min(o.seconds for o in op.options)
     idle = 0.0
     for work in sorted(set(spot.values())):
         s = solve(

@@ -66,7 +66,7 @@ def plan_document(plan: Plan) -> dict[str, Any]:
     operations = []
     for op in s.operations:
         meaning = om.op(op.id)
-        spot = spot_of.get(meaning.element) if meaning.where == "build_spot" else None
+        spot = spot_of.get(om.unit(meaning.element)) if meaning.where == "build_spot" else None
         operations.append(
             {
                 "id": op.id,

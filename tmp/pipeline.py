@@ -143,14 +143,20 @@ def schedule_recipe(
     return Scheduled(om, schedule, violations, sequential)
 
 
-def gantt_bytes(schedule: Schedule, fmt: str, title: str) -> bytes:
-    """The Gantt chart as PNG or SVG bytes (written atomically by the caller)."""
+def gantt_bytes(schedule: Schedule, formats: tuple[str, ...], title: str) -> dict[str, bytes]:
+    """The Gantt chart as PNG or SVG bytes, per format (written atomically by the
+    caller); the figure is drawn once."""
     from matplotlib import pyplot as plt
     from matplotlib import rc_context
 
     figure = plot_gantt(schedule, title=title)
-    buf = io.BytesIO()
-    with rc_context({"svg.hashsalt": "coassembly"}):
-        figure.savefig(buf, format=fmt, dpi=150, metadata={"Date": None} if fmt == "svg" else None)
+    out = {}
+    for fmt in formats:
+        buf = io.BytesIO()
+        with rc_context({"svg.hashsalt": "coassembly"}):
+            figure.savefig(
+                buf, format=fmt, dpi=150, metadata={"Date": None} if fmt == "svg" else None
+            )
+        out[fmt] = buf.getvalue()
     plt.close(figure)
-    return buf.getvalue()
+    return out

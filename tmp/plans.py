@@ -35,6 +35,7 @@ from asp.recipes import (
     enumerate_recipes,
     host_domains,
 )
+from asp.sequence import Order
 from asp.strategies import act, automorphisms, strategy_id
 from asp.task import Task
 from cpsat import Forbidden, Guard, Schedule, SchedulingModel, SolveStatus, solve, validate
@@ -550,35 +551,17 @@ def _rank_chosen(
             f"{order.cost / COST_UNITS_PER_SECOND:.1f} s), anchor {order.anchor}"
         )
         recipe = build_recipe(design, dict(order.hosts))
-        anchored = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
-        half = SCHEDULE_SHARE * time_limit / 2
-        placed, ordered, start = best_order(
-            anchored, order.order, ORDER_TRIES, seed, clock + ORDER_SHARE * time_limit + half
-        )
-        ordered = _with_bound(ordered)
-        fixed = solve(
-            ordered.model,
-            time_limit=half,
-            workers=workers,
-            seed=seed,
-            deterministic=deterministic,
-            hint=start,
-            explain=False,
-            wall_limit=half,
+        placed, ordered, schedules = _in_order(
+            task, design, scene, recipe, order, clock, time_limit, workers, seed, deterministic
         )
         solved += 1
-        found: list[tuple[OperationsModel, Schedule, Recipe]] = []
+        found: list[tuple[OperationsModel, Schedule, Recipe]] = [
+            (ordered, s, recipe) for s in schedules
+        ]
         hint = None
-        for s in (start, fixed):
-            if s is not None and s.status.has_solution:
-                _check(ordered, s)
-                found.append((ordered, s, recipe))
         if found:
-            hint = hint_for(base, min(found, key=lambda f: f[1].makespan)[1], recipe, placed)
-            say(
-                f"{task.name}: in that order: greedy {start and start.makespan}, "
-                f"CP-SAT {fixed.status} {fixed.makespan}"
-            )
+            hint = hint_for(base, min(schedules, key=lambda s: s.makespan), recipe, placed)
+            say(f"{task.name}: in that order: " + ", ".join(f"{s.makespan}" for s in schedules))
         # The whole model, hosts and anchor free, from that schedule: a better plan or a
         # bound over every recipe not excluded.
         model = replace(
@@ -689,6 +672,100 @@ def _rank_chosen(
         note,
         cut_count,
         "" if plans else reason,
+    )
+
+
+def _in_order(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipe: Recipe,
+    order: Order,
+    clock: float,
+    time_limit: float,
+    workers: int,
+    seed: int,
+    deterministic: bool,
+) -> tuple[tuple[str, ...], OperationsModel, list[Schedule]]:
+    """A recipe scheduled in a placement order, within SCHEDULE_SHARE of ``time_limit``
+    after ORDER_SHARE of it from ``clock``: hill climbing over orders by greedy
+    schedules, then CP-SAT in the best order. Returns the order, its model and the
+    schedules found (greedy, CP-SAT), each checked by the validator."""
+    anchored = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
+    half = SCHEDULE_SHARE * time_limit / 2
+    placed, ordered, start = best_order(
+        anchored, order.order, ORDER_TRIES, seed, clock + ORDER_SHARE * time_limit + half
+    )
+    ordered = _with_bound(ordered)
+    fixed = solve(
+        ordered.model,
+        time_limit=half,
+        workers=workers,
+        seed=seed,
+        deterministic=deterministic,
+        hint=start,
+        explain=False,
+        wall_limit=half,
+    )
+    schedules = [s for s in (start, fixed) if s is not None and s.status.has_solution]
+    for s in schedules:
+        _check(ordered, s)
+    return placed, ordered, schedules
+
+
+def schedule_by_order(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipe: Recipe,
+    time_limit: float = 10.0,
+    workers: int = 1,
+    seed: int = 0,
+    deterministic: bool = True,
+) -> tuple[OperationsModel, Schedule] | None:
+    """One recipe scheduled the way the choose method schedules the recipe it finds,
+    for recipes too large for :func:`schedule_one`'s search over anchors.
+
+    clingo finds the recipe's cheapest anchor and placement order; the recipe is
+    scheduled in that order (:func:`_in_order`); CP-SAT then solves the recipe's model
+    with the anchor and the order free, hinted with the best schedule so far. The
+    shares of ``time_limit`` are those of the choose method; it is also a wall-clock
+    cap. Returns the model and the best schedule, its bound the better of CP-SAT's and
+    the human-side bound, or None when the recipe has no placement order.
+    """
+    clock = time.perf_counter()
+    own = _with_bound(build_operations(task, design, scene, recipe))
+    order = plan_order(task, design, own, timeout=ORDER_SHARE * time_limit)
+    if order.status in ("none", "unknown"):
+        return None
+    placed, ordered, found = _in_order(
+        task, design, scene, recipe, order, clock, time_limit, workers, seed, deterministic
+    )
+    hint = hint_for(own, min(found, key=lambda s: s.makespan), recipe, placed) if found else None
+    whole = solve(
+        own.model,
+        time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE) * time_limit,
+        workers=workers,
+        seed=seed,
+        deterministic=deterministic,
+        hint=hint,
+        explain=False,
+        wall_limit=max((1 - CHECK_SHARE) * time_limit - (time.perf_counter() - clock), MIN_WALL),
+    )
+    options = [(ordered, s) for s in found]
+    if whole.status.has_solution:
+        _check(own, whole)
+        options.append((own, whole))
+    if not options:
+        return own, whole
+    om, best = min(options, key=lambda o: o[1].makespan)
+    proven = max(own.model.known_lower_bound or 0.0, whole.lower_bound or 0.0)
+    assert best.makespan is not None
+    return om, replace(
+        best,
+        status=SolveStatus.OPTIMAL if proven >= best.makespan - 1e-9 else SolveStatus.FEASIBLE,
+        lower_bound=proven,
+        gap=(best.makespan - proven) / best.makespan if best.makespan else 0.0,
     )
 
 

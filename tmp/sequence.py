@@ -35,7 +35,7 @@ COST_UNITS_PER_SECOND = 100
 
 def mating_of(om: OperationsModel) -> tuple[Mating, ...]:
     """The mating rules of an operations model, once each, as plain data for clingo."""
-    rules = dict.fromkeys(Mating(r.element, r.neighbours, r.hosts) for r in om.mating)
+    rules = dict.fromkeys(Mating(r.element, r.neighbours, r.hosts, r.approach) for r in om.mating)
     return tuple(rules)
 
 
@@ -105,23 +105,37 @@ def plan_order(
         rules,
         dict(om.candidates),
         anchors,
-        cuts,
+        (*(c.hosts for c in om.cuts), *cuts),
         timeout,
+        dict(om.units),
     )
 
 
 def why_no_order(om: OperationsModel, order: Order) -> str:
     """In words, why no recipe has a placement order (``order.status == "none"``)."""
     if not order.core:
+        fixed = {b: hs[0] for b, hs in om.candidates if len(hs) == 1}
+        cut = next((c for c in om.cuts if all(fixed.get(b) == h for b, h in c.hosts)), None)
+        if cut is not None:
+            return cut.reason
+        if om.cuts:
+            return (
+                "no recipe has a placement order: under the rules, no choice of hosts lets "
+                f"every flat be joined at its spot (for example, {om.cuts[0].reason})"
+            )
         return "no further recipe has a placement order (the rules or the cuts exclude the rest)"
     core = set(order.core)
     example = next(
         (r.reason for r in om.mating if r.element in core and core.issuperset(r.neighbours)), ""
     )
     shrunk = "" if order.core_minimal else " (not shrunk to a minimum within the time limit)"
+    head = (
+        "no recipe has a placement order: whatever the hosts and the anchor"
+        if any(len(hs) > 1 for _b, hs in om.candidates)
+        else "the recipe has no placement order: whatever the anchor"
+    )
     return (
-        f"no recipe has a placement order: whatever the hosts and the anchor, "
-        f"{', '.join(order.core)} cannot be placed one after another without one of them "
+        f"{head}, {', '.join(order.core)} cannot be placed one after another without one of them "
         f"moving onto neighbours that need different approach directions{shrunk}; "
         f"for example, {example}"
     )
@@ -146,16 +160,24 @@ def in_order(om: OperationsModel, order: Sequence[str]) -> OperationsModel:
 
 def is_order(om: OperationsModel, order: Sequence[str]) -> bool:
     """Whether a recipe's elements can be placed in ``order``: each after a neighbour,
-    none while a forbidden pair of its neighbours is in place."""
+    none while a forbidden set of its neighbours is in place."""
     neighbours = dict(om.neighbours)
     placed = {order[0]}
     for e in order[1:]:
-        if placed.isdisjoint(neighbours[e]) or any(
-            r.element == e and placed.issuperset(r.neighbours) for r in om.mating
-        ):
+        if placed.isdisjoint(neighbours[e]) or approach_in(om, e, placed) is None:
             return False
         placed.add(e)
     return True
+
+
+def approach_in(om: OperationsModel, element: str, placed: set[str]) -> str | None:
+    """An approach along which ``element`` can move with ``placed`` in place: ``""`` when
+    its approach is no choice, None when no move is possible."""
+    rules = [r for r in om.mating if r.element == element and placed.issuperset(r.neighbours)]
+    options = next((c.options for c in om.model.choices if c.name == f"approach:{element}"), ())
+    if not options:
+        return None if rules else ""
+    return next((a for a in options if all(r.approach not in (None, a) for r in rules)), None)
 
 
 def best_order(
@@ -202,9 +224,10 @@ def hint_for(
     rank = {e: k for k, e in enumerate(order)}
     neighbours: dict[str, set[str]] = {e: set() for e in order}
     for a in recipe.assemblies:
-        h, c = a.elements
-        neighbours[h].add(c)
-        neighbours[c].add(h)
+        h, c = (base.unit(x) for x in a.elements)
+        if h != c:
+            neighbours[h].add(c)
+            neighbours[c].add(h)
     for choice in base.model.choices:
         kind, _, what = choice.name.partition(":")
         if choice.name in chosen:
@@ -229,19 +252,24 @@ def greedy_for(om: OperationsModel, order: Sequence[str]) -> Schedule | None:
     rank = {e: k for k, e in enumerate(order)}
     choices = {c.name: c.options[0] for c in om.model.choices if len(c.options) == 1}
     choices.update({c.name: "direct" for c in om.model.choices if c.name.startswith("route:")})
-    element = {i.id: i.element for i in om.info}
+    for k, e in enumerate(order):
+        approach = approach_in(om, e, set(order[:k]))
+        if approach:
+            choices[f"approach:{e}"] = approach
+    element = {i.id: om.unit(i.element) for i in om.info}
     orders = {o.name: rank[element[o.before]] < rank[element[o.after]] for o in om.model.orders}
     mover = {
-        a.id: max((a.host or "", a.other), key=lambda e: rank.get(e, -1)) for a in om.assemblies
+        a.id: max((om.unit(a.host or ""), om.unit(a.other)), key=lambda e: rank.get(e, -1))
+        for a in om.assemblies
     }
     index = {op.id: k for k, op in enumerate(om.model.operations)}
 
     def priority(op_id: str) -> tuple[int, int]:
         meaning = om.op(op_id)
-        if meaning.assembly is not None:
+        if meaning.assembly is not None and meaning.where == "object":
             group = 3 * rank[mover[meaning.assembly]] + 2
         else:
-            group = 3 * rank[meaning.element] + (meaning.kind in ("move", "hold"))
+            group = 3 * rank[om.unit(meaning.element)] + (meaning.kind in ("move", "hold"))
         return group, index[op_id]
 
     return greedy_schedule(om.model, choices, orders, priority)

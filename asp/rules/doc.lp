@@ -59,6 +59,12 @@ Output. *%
 Attach point A of instance I is held by bracket G of type B.
 Output. *%
 
+%*! demand(I,A,B,S) , pos(B,N,G) , seen(B,N,G)
+Attach point A of instance I needs slot S of a bracket of type B; the N-th demand of
+type B (dorder) goes to label G; label G appears by the N-th demand (value
+precedence over labels). Internal.
+Output (derived). *%
+
 % ======================================================================== recipes.lp
 
 %*! component(I,K)
@@ -103,6 +109,11 @@ Assumptions used to explain a task without recipes: bracket X must have a host,
 component I must match an allowed part, user rule K is enforced. Internal.
 Input (externals). *%
 
+%*! hosted(X) , fits(I,P) , matched(I)
+Bracket X has a host; in manual part mode component I with its brackets matches
+allowed part P; I matches some part. Internal.
+Output (derived). *%
+
 % ======================================================================== distinct.lp
 
 %*! pos(I,X)
@@ -128,3 +139,62 @@ Input. *%
 %*! val(I,V) , img(S,I,W) , eqp(S,I)
 The recipe vector, its image under S, and "equal up to position I". Internal.
 Output (derived). *%
+
+% ======================================================================== sequence.lp
+
+%*! steps(N)
+There are N elements to place (a flat of several components counts once).
+Input. *%
+
+%*! unit(C,E)
+Component C is placed as part of element E: its flat (named by its base), or C itself.
+Input. *%
+
+%*! candidate(X,H)
+Component H may host bracket X (the domain of X's host).
+Input. *%
+
+%*! anchor_ok(E)
+Element E may be the anchor (built in place, placed first).
+Input. *%
+
+%*! mating(I,E,O1,O2)
+Mating rule I: element E may not move while O1 and O2 are both in place (O1 = O2:
+while O1 is in place).
+Input. *%
+
+%*! mating_host(I,X,H)
+Rule I applies only while bracket X is hosted by H (every such fact of I).
+Input. *%
+
+%*! mating_approach(I,D)
+Rule I applies only while E moves along approach D (a string naming a direction).
+Input. *%
+
+%*! cost(X,H,C) , anchor_cost(X,H,C)
+The human work (integer hundredths of a second) that hosting X on H brings, with H
+built at a spot or in place as the anchor; minimised.
+Input. *%
+
+%*! cut(K,X,H)
+Cut K: the hosts (X,H) of K may not all hold (strategies already found, flats that
+cannot be joined).
+Input. *%
+
+%*! at(E,T)
+Element E is placed T-th; the anchor at 0.
+Output. *%
+
+%*! approach(E,D)
+Element E moves along approach D (when its rules name approaches).
+Output. *%
+
+%*! neighbour(E,F) , element(E) , approach_option(E,D) , placed(E,T) , before(O,E) , follows(E) , step(T)
+Elements joined by a bracket hosted on one of them; the elements; E's possible
+approaches; E is in place by step T; O is in place before E moves; E moves after a
+neighbour; the steps. Internal.
+Output (derived). *%
+
+%*! _mating(E)
+Assumption: E's mating rules hold (the explanation of "no order" drops them). Internal.
+Input (externals). *%

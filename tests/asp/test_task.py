@@ -107,6 +107,17 @@ def test_frames_and_attach_points() -> None:
     }
 
 
+def test_a_slot_may_admit_several_insertions() -> None:
+    """A straight edge slot takes a panel across its mouth or along its axis: the
+    console lists both, normalised, the first the main one."""
+    task = load_task(ROOT / "tasks" / "console.yaml")
+    span = next(c for c in task.configurations if c.name == "span_bottom")
+    nw = next(a for a in span.attach if a.attach_point == "corner_nw")
+    assert nw.insertions == ((0.0, 1.0, 0.0), (-1.0, 0.0, 0.0)) and nw.insertion == (0, 1, 0)
+    table = load_task(ROOT / "tasks" / "table.yaml")
+    assert all(len(a.insertions) == 1 for c in table.configurations for a in c.attach)
+
+
 def _table_doc() -> dict:
     return yaml.safe_load((ROOT / "tasks" / "table.yaml").read_text())
 
@@ -189,6 +200,18 @@ BAD = [
     ),
     ("unknown-field", _mutate("tolerence", 0.01), "tolerence", "unknown field"),
     ("vector-length", _mutate("layout.P.xyz", [0, 0]), "layout.P.xyz", "expected 3 numbers"),
+    (
+        "insertion-list-length",
+        _mutate("configurations.0.attach.corner_ne.insertion", [[0, 1, 0], [1, 0]]),
+        "configurations[0].attach.corner_ne.insertion[1]",
+        "expected 3 numbers",
+    ),
+    (
+        "insertion-zero",
+        _mutate("configurations.0.attach.corner_ne.insertion", [[0, 0, 0]]),
+        "configurations[0].attach.corner_ne.insertion[0]",
+        "zero vector",
+    ),
     (
         "screw-rule-unknown-screw",
         _mutate("screw_rules.0.screw", "nail"),

@@ -31,7 +31,7 @@ def _ops(name: str, recipe_index: int = 0):
     return task, design, recipe, build_operations(task, design, SCENE, recipe)
 
 
-def _check_graph(task, design, recipe, g) -> None:
+def _check_graph(task, design, recipe, g, om) -> None:
     ops = [d for _n, d in g.nodes(data=True) if d["node_type"] == "operation"]
     anchor = g.graph["anchor"]
     transfers = Counter(
@@ -42,9 +42,10 @@ def _check_graph(task, design, recipe, g) -> None:
         b for b, _t in design.brackets
     }
     assert set(transfers.values()) == {1}
-    # One move per non-anchor element, one hold each (fixtures do not hold).
+    # One move per non-anchor element (a flat moves as one), one hold each (fixtures
+    # do not hold).
     moves = sorted(d["object"] for d in ops if d["kind"] == "move")
-    assert moves == sorted(e.id for e in recipe.elements if e.id != anchor)
+    assert moves == sorted({om.unit(e.id) for e in recipe.elements} - {anchor})
     assert sum(d["kind"] == "hold" for d in ops) == len(moves)
     # Every connection gets its snap, and its screws, exactly once.
     snaps = Counter(
@@ -78,24 +79,31 @@ def test_golden_counts(name: str, transfers: int, moves: int, snaps: int, screws
     assert c["build_subtask"] == len(recipe.elements) and c["assembly_subtask"] == len(
         recipe.assemblies
     )
-    _check_graph(task, design, recipe, g)
+    _check_graph(task, design, recipe, g, om)
 
 
 def _made_by_moves(om, order: list[str], anchor: str) -> int:
-    """Sum over moves of (assemblies the move makes - 1), for one order."""
+    """Sum over moves of (assemblies the move makes - 1), for one order; the assemblies
+    inside a flat are made at its spot, not by a move."""
     placed = {anchor}
     total = 0
     for op in order:
         if op.startswith("move:"):
             e = op[len("move:") :]
-            made = sum(
-                1
-                for a in om.assemblies
-                if {a.host, a.other} & {e} and ({a.host, a.other} - {e}) <= placed
-            )
+            made = 0
+            for a in om.assemblies:
+                ends = {om.unit(a.host), om.unit(a.other)}
+                made += len(ends) == 2 and e in ends and (ends - {e}) <= placed
             total += made - 1
             placed.add(e)
     return total
+
+
+def _excess(om, recipe) -> int:
+    """Assemblies between elements placed apart, less elements placed, plus one."""
+    units = {om.unit(e.id) for e in recipe.elements}
+    apart = sum(om.unit(a.host) != om.unit(a.other) for a in om.assemblies)
+    return apart - len(units) + 1
 
 
 def _random_orders(g, n: int, seed: int):
@@ -122,7 +130,7 @@ def test_moves_make_every_assembly(name: str, excess: int) -> None:
     g = planning_graph(om)
     assert len(recipe.assemblies) - len(recipe.elements) + 1 == excess
     for order in _random_orders(g, 5, seed=1):
-        assert _made_by_moves(om, order, g.graph["anchor"]) == excess
+        assert _made_by_moves(om, order, g.graph["anchor"]) == _excess(om, recipe)
 
 
 def _respects(g, plan: list[str]) -> bool:
@@ -171,13 +179,13 @@ def test_generated_recipes(gen, data) -> None:
     recipes = enumerate_recipes(task, design, limit=50).recipes
     recipe = data.draw(st.sampled_from(recipes))
     om = build_operations(task, design, SCENE, recipe)
-    anchor = data.draw(st.sampled_from([e.id for e in recipe.elements]))
+    anchors = next(c.options for c in om.model.choices if c.name == "anchor")
+    anchor = data.draw(st.sampled_from(anchors))
     g = planning_graph(om, anchor)
-    _check_graph(task, design, recipe, g)
-    connected = len(recipe.assemblies) - len(recipe.elements) + 1
+    _check_graph(task, design, recipe, g, om)
     for order in _random_orders(g, 3, seed=0):
         if _connected(om):
-            assert _made_by_moves(om, order, anchor) == connected
+            assert _made_by_moves(om, order, anchor) == _excess(om, recipe)
 
 
 def _connected(om) -> bool:

@@ -3,9 +3,9 @@ method built on them."""
 
 from __future__ import annotations
 
-import itertools
 import math
 import random
+from collections import defaultdict
 from dataclasses import replace
 from functools import cache
 from pathlib import Path
@@ -21,6 +21,7 @@ from tmp.plans import rank
 from tmp.scene import load_scene
 from tmp.sequence import (
     COST_UNITS_PER_SECOND,
+    approach_in,
     best_order,
     greedy_for,
     hint_for,
@@ -43,13 +44,15 @@ def _ordered(task, design, recipe, order):
     return in_order(build_operations(task, design, SCENE, recipe, anchors=(order[0],)), order)
 
 
-def _neighbours(design, hosts: dict[str, str]) -> dict[str, set[str]]:
-    out: dict[str, set[str]] = {n: set() for n, _k, _c in design.components}
+def _neighbours(design, hosts: dict[str, str], unit=lambda c: c) -> dict[str, set[str]]:
+    """Element -> its neighbours under ``hosts``; ``unit`` maps a component to the
+    element it is placed with (its flat)."""
+    out: dict[str, set[str]] = {unit(n): set() for n, _k, _c in design.components}
     for c in design.connections:
-        h = hosts[c.bracket]
-        if c.component != h:
-            out[h].add(c.component)
-            out[c.component].add(h)
+        h, o = unit(hosts[c.bracket]), unit(c.component)
+        if o != h:
+            out[h].add(o)
+            out[o].add(h)
     return out
 
 
@@ -62,7 +65,11 @@ def _has_order(elements, mating, neighbours=None) -> bool:
     the rest, with a neighbour in place (when ``neighbours`` is given) and no mating
     rule broken? Dynamic programming over the sets already placed."""
     index = {e: i for i, e in enumerate(elements)}
-    rules = [(index[r.element], [index[n] for n in r.neighbours]) for r in mating]
+    rules = [(index[r.element], [index[n] for n in r.neighbours], r.approach) for r in mating]
+    approaches: dict[int, set[str]] = defaultdict(set)
+    for m, _os, a in rules:
+        if a is not None:
+            approaches[m].add(a)
 
     def fits(e: int, placed: int) -> bool:
         if (
@@ -71,7 +78,9 @@ def _has_order(elements, mating, neighbours=None) -> bool:
             and not any(placed >> index[n] & 1 for n in neighbours[elements[e]])
         ):
             return False
-        return not any(m == e and all(placed >> o & 1 for o in os) for m, os in rules)
+        # Rules without an approach forbid the move; the others forbid one approach each.
+        broken = {a for m, os, a in rules if m == e and all(placed >> o & 1 for o in os)}
+        return None not in broken and (not broken or bool(approaches[e] - broken))
 
     @cache
     def feasible(placed: int) -> bool:
@@ -83,28 +92,34 @@ def _has_order(elements, mating, neighbours=None) -> bool:
     return feasible((1 << len(elements)) - 1)
 
 
-@pytest.mark.parametrize("name", ["table", "shelf"])
+@pytest.mark.parametrize("name", ["table", "shelf", "tiny/flat"])
 def test_orders_agree_with_brute_force(name: str) -> None:
-    """For every table recipe and 30 random shelf recipes, clingo finds an order exactly
-    when the brute force does, and the order it gives keeps every rule."""
+    """For every table recipe, 30 random shelf recipes and every recipe of the tiny
+    flat (approach choices, a flat, host cuts), clingo finds an order exactly when the
+    brute force does, and the order it gives keeps every rule."""
     task, design = _load(name)
     recipes = list(enumerate_recipes(task, design, limit=0).recipes)
     rng = random.Random(7)
-    for recipe in recipes if name == "table" else rng.sample(recipes, 30):
+    found = 0
+    for recipe in rng.sample(recipes, 30) if name == "shelf" else recipes:
         hosts = dict(recipe.hosts)
         om = build_operations(task, design, SCENE, recipe)
-        neighbours = _neighbours(design, hosts)
-        elements = [e.id for e in recipe.elements]
+        neighbours = _neighbours(design, hosts, om.unit)
+        elements = sorted(neighbours)
+        cut = any(all(hosts[b] == h for b, h in c.hosts) for c in om.cuts)
         order = plan_order(task, design, om)
-        assert (order.status == "optimal") == _has_order(elements, om.mating, neighbours)
+        brute = not cut and _has_order(elements, om.mating, neighbours)
+        assert (order.status == "optimal") == brute
         if order.status != "optimal":
             continue
+        found += 1
         assert is_order(om, order.order) and not is_order(om, order.order[::-1])
         assert dict(order.hosts) == hosts and sorted(order.order) == sorted(elements)
         for k, e in enumerate(order.order[1:], 1):
             placed = set(order.order[:k])
             assert neighbours[e] & placed, e
-            assert not any(r.element == e and placed.issuperset(r.neighbours) for r in om.mating)
+            assert approach_in(om, e, placed) is not None
+    assert found > 0
 
 
 def test_cheapest_hosts() -> None:
@@ -194,41 +209,38 @@ def test_greedy_and_better_orders(name: str) -> None:
     assert s is not None and s.makespan <= first.makespan and not validate(om.model, s)
 
 
-def test_console_has_no_order() -> None:
-    """No console recipe has a placement order, and the core clingo names is confirmed
-    by a brute force over every host choice of the brackets between its elements (with
-    no need for a neighbour in place: a relaxation, so none there means none at all)."""
+def test_console_orders_with_flats() -> None:
+    """The console's levels are flats of three panels; with them a recipe has a
+    placement order, and the order clingo gives is one for that recipe's own model."""
     task, design = _load("console")
     base = build_operations(task, design, SCENE)
-    order = plan_order(task, design, base, timeout=20)
-    assert order.status == "none" and order.core_minimal
-    core = set(order.core)
-    assert len(core) == 11 and {"P_bottom_mid", "P_top_mid"} <= core
-    inside = [
-        b for b, hs in base.candidates if core.issuperset(c.component for c in design.joined(b))
-    ]
-    rules = [
-        r
-        for r in base.mating
-        if r.element in core
-        and core.issuperset(r.neighbours)
-        and {b for b, _h in r.hosts} <= set(inside)
-    ]
-    candidates = dict(base.candidates)
-    for choice in itertools.product(*(candidates[b] for b in inside)):
-        hosts = dict(zip(inside, choice, strict=True))
-        assert not _has_order(sorted(core), [r for r in rules if _applies(r, hosts)])
+    flats = defaultdict(set)
+    for c, u in base.units:
+        flats[u].add(c)
+    assert dict(flats) == {
+        "P_bottom_mid": {"P_bottom_left", "P_bottom_mid", "P_bottom_right"},
+        "P_top_mid": {"P_top_left", "P_top_mid", "P_top_right"},
+    }
+    order = plan_order(task, design, base, timeout=10)
+    assert order.status in ("optimal", "found") and len(order.order) == 28
+    recipe = build_recipe(design, dict(order.hosts))
+    om = build_operations(task, design, SCENE, recipe)
+    assert is_order(om, order.order)
+    assert not any(all(dict(order.hosts)[b] == h for b, h in c.hosts) for c in base.cuts)
 
 
-def test_rank_console_says_why_at_once() -> None:
+def test_rank_console_says_why_at_once(tmp_path: Path) -> None:
+    """With the straight brackets kept off the panels (a user rule), the console's flats
+    cannot be joined, so no recipe has a placement order, which clingo says at once."""
     task, design = _load("console")
-    ranking = rank(task, design, SCENE, top=1, time_limit=60)
-    assert not ranking.plans and ranking.method == "choose"
-    assert (
-        ranking.reason.startswith("no recipe has a placement order")
-        and "P_bottom_mid" in ranking.reason
+    rule = tmp_path / "off_panels.lp"
+    rule.write_text(
+        ':- host(X,I), bracket(X,"S180"), not component(I,"dowel_6in").\n'
+        ':- host(X,I), bracket(X,"T180"), not component(I,"dowel_6in").\n'
     )
-    assert ranking.scheduled == 0
+    ranking = rank(task, design, SCENE, top=1, time_limit=30, rules=[rule])
+    assert not ranking.plans and ranking.method == "choose"
+    assert "cannot be joined at its spot" in ranking.reason and ranking.scheduled == 0
 
 
 def test_rank_choose_on_the_table() -> None:

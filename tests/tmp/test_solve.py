@@ -153,8 +153,13 @@ def test_branch_and_bound_ranking_equals_scheduling_every_recipe() -> None:
 def test_a_recipe_without_placement_order_is_explained_at_once(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    """The console's first recipe cannot be placed with single straight moves: exit 1,
-    and the reason names the elements and the approach directions, without CP-SAT."""
+    """The console's first recipe puts every straight bracket on a post, so its levels
+    cannot be joined flat: exit 1 and the reason, without CP-SAT.
+    The chair's first recipe has no order under the mating rules: the reason names the
+    elements and the approach directions."""
     assert main(["schedule", str(ROOT / "tasks" / "console.yaml"), "-q"]) == 1
     out = capsys.readouterr().out
-    assert "placement order" in out and "needs the approach" in out
+    assert "the flat P_bottom_mid" in out and "do not join all its members" in out
+    code = main(["schedule", str(ROOT / "tasks" / "chair.yaml"), "-q"])
+    out = capsys.readouterr().out
+    assert code == 1 and "placement order" in out and "needs the approach" in out, out

@@ -1,0 +1,153 @@
+"""Flats and slots open in several ways: components sharing a slot are joined at a
+build spot and placed as one; a move's approach is a choice when a slot admits
+several directions. Checked against independent computations on the tiny flat and the
+console."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+
+import pytest
+
+from asp.design import derive_designs
+from asp.recipes import build_recipe, enumerate_recipes
+from asp.task import load_task
+from cpsat import SolveStatus, solve, validate
+from tmp.operations import MATING_TOLERANCE_DEG, build_operations, flat_units, human_idle_bound
+from tmp.plans import rank
+from tmp.scene import load_scene
+from tmp.sequence import approach_in, plan_order
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENE = load_scene()
+
+
+def _load(name: str):
+    task = load_task(ROOT / "tasks" / f"{name}.yaml")
+    return task, derive_designs(task).designs[0]
+
+
+def _angle(a, b) -> float:
+    dot = sum(x * y for x, y in zip(a, b, strict=True))
+    return math.degrees(math.acos(max(-1.0, min(1.0, dot))))
+
+
+def _movable(requirements: list[tuple]) -> bool:
+    """Some direction named by the requirements suits every one of them."""
+    tries = [d for ds in requirements for d in ds]
+    return not requirements or any(
+        all(any(_angle(a, d) <= MATING_TOLERANCE_DEG for a in ds) for ds in requirements)
+        for d in tries
+    )
+
+
+def test_flats_are_the_components_that_share_a_slot() -> None:
+    _task, design = _load("tiny/flat")
+    assert flat_units(design) == {"A": "A", "B": "A"}
+    for name in ("table", "shelf", "chair"):
+        assert flat_units(_load(name)[1]) == {}
+
+
+def test_approach_rules_match_the_directions() -> None:
+    """For every recipe of the tiny flat, every element and every set of its neighbours
+    in place, the mating rules let it move exactly when one direction suits every
+    assembly it makes, computed here from the assemblies' own insertion directions."""
+    task, design = _load("tiny/flat")
+    for recipe in enumerate_recipes(task, design, limit=0).recipes:
+        om = build_operations(task, design, SCENE, recipe)
+        reqs: dict[str, list[tuple[str, tuple]]] = {}
+        for a in om.assemblies:
+            h, c = om.unit(a.host), om.unit(a.other)
+            if h == c or not a.directions:
+                continue
+            reqs.setdefault(c, []).append((h, a.directions))
+            reqs.setdefault(h, []).append((c, tuple(tuple(-x for x in d) for d in a.directions)))
+        for e, ns in om.neighbours:
+            for k in range(len(ns) + 1):
+                for placed in itertools.combinations(ns, k):
+                    mine = [ds for o, ds in reqs.get(e, []) if o in placed]
+                    expected = _movable(mine)
+                    assert (approach_in(om, e, set(placed)) is not None) == expected, (e, placed)
+
+
+def test_a_flat_is_joined_at_its_spot_then_moves_once() -> None:
+    """A holds both straight brackets; B slides into them along their axis at the
+    spot. The schedule keeps the validator, the flat moves once, after every assembly
+    inside it and before every assembly it makes in the object."""
+    task, design = _load("tiny/flat")
+    recipe = build_recipe(
+        design, {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "A", "E2": "A"}
+    )
+    om = build_operations(task, design, SCENE, recipe)
+    order = plan_order(task, design, om)
+    assert order.status == "optimal" and "B" not in order.order
+    anchored = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
+    s = solve(anchored.model, time_limit=10)
+    assert s.status.has_solution and not validate(anchored.model, s)
+    at = {op.id: op for op in s.operations}
+    moves = [i for i in anchored.info if i.kind == "move" and i.id in at]
+    assert sum(i.element == "A" for i in moves) == 1 and all(i.element != "B" for i in moves)
+    move = at["move:A"]
+    inside = [i for i in anchored.info if i.assembly and i.where == "build_spot" and i.id in at]
+    outside = [i for i in anchored.info if i.assembly and i.where == "object" and i.id in at]
+    # B is turned half round: its east corners meet A's.
+    assert {i.assembly for i in inside} == {"E1:B.corner_se", "E2:B.corner_ne"}
+    assert all(at[i.id].end <= move.start + 1e-9 for i in inside)
+    ends = {a.id: {anchored.unit(a.host), anchored.unit(a.other)} for a in anchored.assemblies}
+    flat_outside = [i for i in outside if "A" in ends[i.assembly]]
+    assert flat_outside and all(at[i.id].start >= move.end - 1e-9 for i in flat_outside)
+
+
+def test_a_flat_that_cannot_be_joined_is_cut() -> None:
+    """With the straight brackets on posts nothing joins A to B: the recipe is cut, and
+    no order is found; with the hosts free, the cuts are CP-SAT constraints too."""
+    task, design = _load("tiny/flat")
+    recipe = build_recipe(
+        design, {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "D_n", "E2": "D_s"}
+    )
+    om = build_operations(task, design, SCENE, recipe)
+    assert [c.reason for c in om.cuts] == [
+        "the flat A with B cannot be joined at its spot with E1 on D_n, E2 on D_s: "
+        "they do not join all its members"
+    ]
+    assert plan_order(task, design, om).status == "none"
+    free = build_operations(task, design, SCENE)
+    # Of the 9 host pairs of E1 and E2, the one with both on posts: one on a panel joins
+    # the two, and an edge slot along its axis and across its mouth admits the rest.
+    assert [c.hosts for c in free.cuts] == [(("E1", "D_n"), ("E2", "D_s"))]
+    assert sum(f.reason.startswith("the flat") for f in free.model.forbidden) == 1
+
+
+@pytest.mark.parametrize("index", [0, 5, 11])
+def test_the_human_side_bound_is_sound_with_flats(index: int) -> None:
+    """The bound never exceeds the optimum CP-SAT proves, one anchor fixed."""
+    task, design = _load("tiny/flat")
+    recipes = [
+        r
+        for r in enumerate_recipes(task, design, limit=0).recipes
+        if plan_order(task, design, build_operations(task, design, SCENE, r)).status
+        == "optimal"
+    ]
+    recipe = recipes[index]
+    order = plan_order(task, design, build_operations(task, design, SCENE, recipe))
+    om = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
+    s = solve(om.model, time_limit=20)
+    assert s.status == SolveStatus.OPTIMAL
+    assert 0 < human_idle_bound(om) <= s.makespan + 1e-9
+
+
+def test_the_console_has_a_plan() -> None:
+    """The console's recipe is chosen inside CP-SAT in seconds; its plan keeps the
+    validator and places each flat with one move."""
+    task, design = _load("console")
+    ranking = rank(task, design, SCENE, top=1, time_limit=10)
+    assert ranking.method == "choose" and len(ranking.plans) == 1, ranking.reason
+    plan = ranking.plans[0]
+    s = plan.schedule
+    assert not validate(plan.operations.model, s)
+    assert 0 < s.lower_bound <= s.makespan
+    moved = [op.id for op in s.operations if op.id.startswith("move:")]
+    assert "move:P_top_mid" in moved and "move:P_top_left" not in moved
+    assert len(moved) == 27  # 28 elements (24 posts, 2 middle panels, 2 flats), one anchor
