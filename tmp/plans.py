@@ -14,7 +14,7 @@ Two ways, chosen by the number of recipes (``docs/outputs.md``):
   allows are removed first (the unary rules become domains); a recipe of the whole
   model that the rules reject is cut with clingo's core; the next plans exclude every
   recipe of the strategies already found. ``time_limit`` is per plan there, shared by
-  the three searches (``ORDER_SHARE``, ``SCHEDULE_SHARE``, the rest).
+  the searches (``ORDER_SHARE``, ``SCHEDULE_SHARE``, ``OWN_SHARE``, the rest).
 """
 
 from __future__ import annotations
@@ -56,15 +56,20 @@ ENUMERATE_LIMIT = 5000
 ORDER_SHARE = 0.1
 """float: The share of a plan's time limit (choose) for the placement order search."""
 
-SCHEDULE_SHARE = 0.2
-"""float: The share for scheduling the recipe found: half for a better order of it
-(greedy schedules, at most ORDER_TRIES), half for CP-SAT in the best order. The rest
-goes to the whole model (hosts and anchor free), hinted with that schedule. The plan's
-time limit is also a cap on its wall-clock time (a search it stops is not
-reproducible)."""
+SCHEDULE_SHARE = 0.3
+"""float: The share for scheduling the recipe found in an order: two thirds for a
+better order and schedule by greedy schemes (at most ORDER_TRIES), a third for CP-SAT
+in the best order."""
 
-ORDER_TRIES = 200
-"""int: Orders of the recipe found that are scheduled greedily in search of a better one."""
+OWN_SHARE = 0.3
+"""float: The share for the recipe's own model (anchor and order free), hinted with the
+best schedule so far. The rest goes to the whole model (hosts and anchor free), hinted
+with the best. The plan's time limit is also a cap on its wall-clock time (a search it
+stops is not reproducible)."""
+
+ORDER_TRIES = 2000
+"""int: Greedy schedules of the recipe found (other orders, other priorities) tried in
+search of a better one."""
 
 CHECK_SHARE = 0.05
 """float: The share of a plan's wall-clock cap kept for reading and validating schedules."""
@@ -551,17 +556,28 @@ def _rank_chosen(
             f"{order.cost / COST_UNITS_PER_SECOND:.1f} s), anchor {order.anchor}"
         )
         recipe = build_recipe(design, dict(order.hosts))
-        placed, ordered, schedules = _in_order(
-            task, design, scene, recipe, order, clock, time_limit, workers, seed, deterministic
+        placed, schedules = _recipe_schedules(
+            task,
+            design,
+            scene,
+            recipe,
+            order,
+            clock,
+            time_limit,
+            OWN_SHARE,
+            workers,
+            seed,
+            deterministic,
         )
-        solved += 1
+        solved += 2
         found: list[tuple[OperationsModel, Schedule, Recipe]] = [
-            (ordered, s, recipe) for s in schedules
+            (om, s, recipe) for om, s in schedules
         ]
         hint = None
         if found:
-            hint = hint_for(base, min(schedules, key=lambda s: s.makespan), recipe, placed)
-            say(f"{task.name}: in that order: " + ", ".join(f"{s.makespan}" for s in schedules))
+            best = min((s for _om, s in schedules), key=lambda s: s.makespan or math.inf)
+            hint = hint_for(base, best, recipe, placed)
+            say(f"{task.name}: that recipe: " + ", ".join(f"{s.makespan}" for _om, s in schedules))
         # The whole model, hosts and anchor free, from that schedule: a better plan or a
         # bound over every recipe not excluded.
         model = replace(
@@ -569,7 +585,7 @@ def _rank_chosen(
         )
         whole = solve(
             model,
-            time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE) * time_limit,
+            time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE - OWN_SHARE) * time_limit,
             workers=workers,
             seed=seed,
             deterministic=deterministic,
@@ -675,7 +691,7 @@ def _rank_chosen(
     )
 
 
-def _in_order(
+def _recipe_schedules(
     task: Task,
     design: Design,
     scene: Scene,
@@ -683,34 +699,51 @@ def _in_order(
     order: Order,
     clock: float,
     time_limit: float,
+    own_share: float,
     workers: int,
     seed: int,
     deterministic: bool,
-) -> tuple[tuple[str, ...], OperationsModel, list[Schedule]]:
-    """A recipe scheduled in a placement order, within SCHEDULE_SHARE of ``time_limit``
-    after ORDER_SHARE of it from ``clock``: hill climbing over orders by greedy
-    schedules, then CP-SAT in the best order. Returns the order, its model and the
-    schedules found (greedy, CP-SAT), each checked by the validator."""
+) -> tuple[tuple[str, ...], list[tuple[OperationsModel, Schedule]]]:
+    """A recipe scheduled from a placement order, from ``clock`` + ORDER_SHARE of
+    ``time_limit``: greedy schemes over orders and priorities and CP-SAT in the best
+    order (SCHEDULE_SHARE), then CP-SAT on the recipe's own model, the anchor and the
+    order free, hinted with the best (``own_share``). Returns the order and the
+    schedules found with their models, each checked by the validator."""
     anchored = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
-    half = SCHEDULE_SHARE * time_limit / 2
-    placed, ordered, start = best_order(
-        anchored, order.order, ORDER_TRIES, seed, clock + ORDER_SHARE * time_limit + half
-    )
+    greedy_until = clock + (ORDER_SHARE + SCHEDULE_SHARE * 2 / 3) * time_limit
+    placed, ordered, start = best_order(anchored, order.order, ORDER_TRIES, seed, greedy_until)
     ordered = _with_bound(ordered)
+    third = SCHEDULE_SHARE * time_limit / 3
     fixed = solve(
         ordered.model,
-        time_limit=half,
+        time_limit=third,
         workers=workers,
         seed=seed,
         deterministic=deterministic,
         hint=start,
         explain=False,
-        wall_limit=half,
+        wall_limit=third,
     )
-    schedules = [s for s in (start, fixed) if s is not None and s.status.has_solution]
-    for s in schedules:
-        _check(ordered, s)
-    return placed, ordered, schedules
+    found = [(ordered, s) for s in (start, fixed) if s is not None and s.status.has_solution]
+    if found and own_share > 0:
+        own = _with_bound(build_operations(task, design, scene, recipe))
+        best = min((s for _om, s in found), key=lambda s: s.makespan or math.inf)
+        wall = clock + (ORDER_SHARE + SCHEDULE_SHARE + own_share) * time_limit
+        free = solve(
+            own.model,
+            time_limit=own_share * time_limit,
+            workers=workers,
+            seed=seed,
+            deterministic=deterministic,
+            hint=hint_for(own, best, recipe, placed),
+            explain=False,
+            wall_limit=max(wall - time.perf_counter(), MIN_WALL),
+        )
+        if free.status.has_solution:
+            found.append((own, free))
+    for om, s in found:
+        _check(om, s)
+    return placed, found
 
 
 def schedule_by_order(
@@ -727,10 +760,10 @@ def schedule_by_order(
     for recipes too large for :func:`schedule_one`'s search over anchors.
 
     clingo finds the recipe's cheapest anchor and placement order; the recipe is
-    scheduled in that order (:func:`_in_order`); CP-SAT then solves the recipe's model
-    with the anchor and the order free, hinted with the best schedule so far. The
-    shares of ``time_limit`` are those of the choose method; it is also a wall-clock
-    cap. Returns the model and the best schedule, its bound the better of CP-SAT's and
+    scheduled from it (:func:`_recipe_schedules`: greedy schemes and CP-SAT in that
+    order, then the recipe's model with the anchor and the order free, hinted), the
+    last search getting what the choose method gives the whole model. ``time_limit``
+    is also a wall-clock cap. Returns the model and the best schedule, its bound the better of CP-SAT's and
     the human-side bound, or None when the recipe has no placement order.
     """
     clock = time.perf_counter()
@@ -738,28 +771,25 @@ def schedule_by_order(
     order = plan_order(task, design, own, timeout=ORDER_SHARE * time_limit)
     if order.status in ("none", "unknown"):
         return None
-    placed, ordered, found = _in_order(
-        task, design, scene, recipe, order, clock, time_limit, workers, seed, deterministic
+    _placed, options = _recipe_schedules(
+        task,
+        design,
+        scene,
+        recipe,
+        order,
+        clock,
+        time_limit,
+        1 - ORDER_SHARE - SCHEDULE_SHARE - CHECK_SHARE,
+        workers,
+        seed,
+        deterministic,
     )
-    hint = hint_for(own, min(found, key=lambda s: s.makespan), recipe, placed) if found else None
-    whole = solve(
-        own.model,
-        time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE) * time_limit,
-        workers=workers,
-        seed=seed,
-        deterministic=deterministic,
-        hint=hint,
-        explain=False,
-        wall_limit=max((1 - CHECK_SHARE) * time_limit - (time.perf_counter() - clock), MIN_WALL),
-    )
-    options = [(ordered, s) for s in found]
-    if whole.status.has_solution:
-        _check(own, whole)
-        options.append((own, whole))
     if not options:
-        return own, whole
-    om, best = min(options, key=lambda o: o[1].makespan)
-    proven = max(own.model.known_lower_bound or 0.0, whole.lower_bound or 0.0)
+        return own, no_schedule(own.model, seed, workers, time_limit)
+    om, best = min(options, key=lambda o: o[1].makespan or math.inf)
+    proven = max(
+        [own.model.known_lower_bound, *(s.lower_bound or 0.0 for m, s in options if m is own)]
+    )
     assert best.makespan is not None
     return om, replace(
         best,

@@ -29,6 +29,9 @@ from cpsat import Precedence, Schedule
 from cpsat.greedy import greedy_schedule
 from tmp.operations import OperationsModel
 
+EARLY_BUILDS = 0.3
+"""float: In a randomised greedy schedule, the share of builds taken one element early."""
+
 COST_UNITS_PER_SECOND = 100
 """int: Host costs go to clingo as integers: human seconds in hundredths."""
 
@@ -185,11 +188,12 @@ def best_order(
 ) -> tuple[tuple[str, ...], OperationsModel, Schedule | None]:
     """A better order for a recipe (``om``, its anchor ``order[0]``) by hill climbing.
 
-    A step moves one element (not the anchor) elsewhere in the order; a valid order
-    whose greedy schedule (:func:`greedy_for`) is no longer replaces the current one.
-    ``tries`` valid orders are scheduled, with ``random.Random(seed)``, or fewer when
+    A step either moves one element (not the anchor) elsewhere in the order, or keeps
+    the order and schedules it greedily with random priorities (:func:`greedy_for`
+    with ``rng``); a valid order or schedule that is no longer replaces the current
+    one. ``tries`` steps are scheduled, with ``random.Random(seed)``, or fewer when
     ``time.perf_counter()`` passes ``deadline``. Returns the order, its model and its
-    greedy schedule (None when the greedy scheme gets stuck).
+    best greedy schedule (None when the greedy scheme gets stuck).
     """
     rng = random.Random(seed)
     best = tuple(order)
@@ -197,6 +201,12 @@ def best_order(
     best_s = greedy_for(best_om, best)
     done = 0
     while done < tries and best_s is not None and time.perf_counter() < deadline:
+        if rng.random() < 0.5:
+            done += 1
+            s = greedy_for(best_om, best, rng)
+            if s is not None and s.makespan <= best_s.makespan:
+                best_s = s
+            continue
         i, j = rng.randrange(1, len(best)), rng.randrange(1, len(best))
         trial = list(best)
         trial.insert(j, trial.pop(i))
@@ -242,12 +252,17 @@ def hint_for(
     return replace(schedule, choices=tuple(sorted(chosen.items())))
 
 
-def greedy_for(om: OperationsModel, order: Sequence[str]) -> Schedule | None:
+def greedy_for(
+    om: OperationsModel, order: Sequence[str], rng: random.Random | None = None
+) -> Schedule | None:
     """A first schedule of :func:`in_order`'s model, at once (cpsat.greedy).
 
     Elements that may go straight from storage do; the order literals take the values
     the order gives them. Operations are taken element by element in the order: an
-    element's build, then its move and hold, then the assemblies its move makes.
+    element's build, then its move and hold, then the assemblies its move makes. With
+    ``rng``, ties within those groups break at random, and some builds are taken one
+    element early (the robot brings parts for the next element before it moves this
+    one): other schedules of the same order, for a search to pick from.
     """
     rank = {e: k for k, e in enumerate(order)}
     choices = {c.name: c.options[0] for c in om.model.choices if len(c.options) == 1}
@@ -262,14 +277,21 @@ def greedy_for(om: OperationsModel, order: Sequence[str]) -> Schedule | None:
         a.id: max((om.unit(a.host or ""), om.unit(a.other)), key=lambda e: rank.get(e, -1))
         for a in om.assemblies
     }
-    index = {op.id: k for k, op in enumerate(om.model.operations)}
+    index: dict[str, float] = {op.id: k for k, op in enumerate(om.model.operations)}
+    early: set[str] = set()
+    if rng is not None:
+        index = {op_id: rng.random() for op_id in index}
+        early = {e for e in order[1:] if rng.random() < EARLY_BUILDS}
 
-    def priority(op_id: str) -> tuple[int, int]:
+    def priority(op_id: str) -> tuple[int, float]:
         meaning = om.op(op_id)
+        e = om.unit(meaning.element)
         if meaning.assembly is not None and meaning.where == "object":
             group = 3 * rank[mover[meaning.assembly]] + 2
+        elif meaning.kind in ("move", "hold"):
+            group = 3 * rank[e] + 1
         else:
-            group = 3 * rank[om.unit(meaning.element)] + (meaning.kind in ("move", "hold"))
+            group = 3 * (rank[e] - (e in early))
         return group, index[op_id]
 
     return greedy_schedule(om.model, choices, orders, priority)

@@ -16,7 +16,7 @@ from asp.recipes import build_recipe, enumerate_recipes
 from asp.task import load_task
 from cpsat import SolveStatus, solve, validate
 from tmp.operations import MATING_TOLERANCE_DEG, build_operations, flat_units, human_idle_bound
-from tmp.plans import rank
+from tmp.plans import rank, schedule_by_order
 from tmp.scene import load_scene
 from tmp.sequence import approach_in, plan_order
 
@@ -127,8 +127,7 @@ def test_the_human_side_bound_is_sound_with_flats(index: int) -> None:
     recipes = [
         r
         for r in enumerate_recipes(task, design, limit=0).recipes
-        if plan_order(task, design, build_operations(task, design, SCENE, r)).status
-        == "optimal"
+        if plan_order(task, design, build_operations(task, design, SCENE, r)).status == "optimal"
     ]
     recipe = recipes[index]
     order = plan_order(task, design, build_operations(task, design, SCENE, recipe))
@@ -151,3 +150,15 @@ def test_the_console_has_a_plan() -> None:
     moved = [op.id for op in s.operations if op.id.startswith("move:")]
     assert "move:P_top_mid" in moved and "move:P_top_left" not in moved
     assert len(moved) == 27  # 28 elements (24 posts, 2 middle panels, 2 flats), one anchor
+
+
+def test_schedule_by_order() -> None:
+    """One recipe scheduled from clingo's order: a valid schedule with a sound bound;
+    a recipe without an order gives None."""
+    task, design = _load("tiny/flat")
+    hosts = {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "A", "E2": "A"}
+    om, s = schedule_by_order(task, design, SCENE, build_recipe(design, hosts), time_limit=4)
+    assert s.status.has_solution and not validate(om.model, s)
+    assert 0 < s.lower_bound <= s.makespan
+    hosts.update(E1="D_n", E2="D_s")
+    assert schedule_by_order(task, design, SCENE, build_recipe(design, hosts), 4) is None

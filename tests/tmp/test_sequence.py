@@ -204,6 +204,10 @@ def test_greedy_and_better_orders(name: str) -> None:
     anchored = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
     first = greedy_for(in_order(anchored, order.order), order.order)
     assert first is not None and not validate(in_order(anchored, order.order).model, first)
+    # randomised priorities: other schedules of the same order, as valid
+    for k in range(3):
+        other = greedy_for(in_order(anchored, order.order), order.order, random.Random(k))
+        assert other is None or not validate(in_order(anchored, order.order).model, other)
     better, om, s = best_order(anchored, order.order, 20, 0, math.inf)
     assert is_order(anchored, better) and better[0] == order.anchor
     assert s is not None and s.makespan <= first.makespan and not validate(om.model, s)
