@@ -84,14 +84,17 @@ def find_order(
     cuts: Sequence[Sequence[tuple[str, str]]] = (),
     timeout: float = 10.0,
     units: Mapping[str, str] | None = None,
+    conflicts: int | None = None,
 ) -> Order:
     """The cheapest placement order under the rules (module docstring).
 
     ``candidates`` narrows each bracket's hosts (default: every component it joins),
     ``anchors`` the anchor, and each cut is a set of (bracket, host) that may not all
     hold. ``units`` maps each component of a flat to the flat (the element it is placed
-    with); the mating rules, the anchors and the order are over elements. ``timeout`` is wall-clock seconds for the search and, when there is no
-    order, for shrinking the explanation.
+    with); the mating rules, the anchors and the order are over elements. ``timeout``
+    is wall-clock seconds for the search and, when there is no order, for shrinking
+    the explanation; ``conflicts`` also bounds the search, by clingo's conflicts, so
+    that an order found before it is proven the cheapest is the same on every run.
 
     Raises
     ------
@@ -127,7 +130,7 @@ def find_order(
     prog.ground()
     base = rule_assumptions(prog)
     switches: list[Atom] = [("_mating", (e,)) for e in names]
-    out = prog.optimize([*base, *switches], timeout=timeout)
+    out = prog.optimize([*base, *switches], timeout=timeout, conflicts=conflicts)
     if out.model is not None:
         hosts = tuple(sorted((str(b), str(h)) for b, h in iter_atoms(out.model, "host")))
         placed = sorted((int(t), str(e)) for e, t in iter_atoms(out.model, "at"))

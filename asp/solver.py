@@ -291,14 +291,22 @@ class Program:
         )
 
     def optimize(
-        self, assumptions: Sequence[Atom] = (), timeout: float | None = None, first: bool = False
+        self,
+        assumptions: Sequence[Atom] = (),
+        timeout: float | None = None,
+        first: bool = False,
+        conflicts: int | None = None,
     ) -> Optimum:
         """The best model under the program's ``#minimize`` and assumptions that must hold.
 
-        Stops after ``timeout`` wall-clock seconds (never, with None) with the best model
+        Stops after ``timeout`` wall-clock seconds (never, with None) or ``conflicts``
+        conflicts (a budget that makes the result reproducible) with the best model
         found so far, not proven optimal; with ``first``, at the first model (to learn
         whether there is one).
         """
+        self._ctl.configuration.solve.solve_limit = (
+            "umax,umax" if conflicts is None else f"{conflicts},umax"
+        )
         self._ctl.configuration.solve.models = "1" if first else "0"
         self._ctl.configuration.solve.opt_mode = "opt"
         lits = [(_symbol(a), True) for a in assumptions]

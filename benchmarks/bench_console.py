@@ -14,6 +14,9 @@ Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--time-lim
    that recipe, greedy and CP-SAT in it, then the recipe's model with the anchor
    free, hinted) in ``--per-recipe`` seconds on one worker. Reports the best makespan.
    ``--time-limit 0`` skips part 1.
+3. ``--uniform`` uniformly random recipes (each bracket on a component it joins, as
+   ``--sample`` draws them): how many have a placement order (clingo), and the best
+   makespan of those that do, each scheduled as in 2.
 
 ``--no-layout`` drops the layout after the design is derived: no insertion
 directions, so no mating rules. A what-if, not the task: it shows how the rest of
@@ -36,9 +39,9 @@ from asp.task import load_task
 from cpsat import validate
 from tmp.operations import build_operations, human_idle_bound
 from tmp.outputs import waits_for
-from tmp.plans import rank, schedule_by_order
+from tmp.plans import rank, schedule_by_order, sequential_time
 from tmp.scene import load_scene
-from tmp.sequence import mating_of
+from tmp.sequence import mating_of, plan_order
 
 ROOT = Path(__file__).resolve().parent.parent
 ORDER_CHECK = 5.0
@@ -80,6 +83,11 @@ def solve_60(task, design, scene, time_limit: float) -> None:
     print(
         f"  plan {plan.recipe.id}, anchor {s.choice('anchor')}: {s.status}, makespan "
         f"{s.makespan:.1f} s, bound {s.lower_bound:.1f} s, gap {100 * (s.gap or 0):.2f} %",
+        flush=True,
+    )
+    print(
+        f"  sequential lead time (every operation one after another) "
+        f"{sequential_time(s):.1f} s: {sequential_time(s) / s.makespan:.2f}x",
         flush=True,
     )
     for agent, load in loads.items():
@@ -153,6 +161,37 @@ def random_recipes(task, design, scene, n: int, per_recipe: float, seed: int) ->
     )
 
 
+def uniform_recipes(task, design, scene, n: int, per_recipe: float, seed: int) -> None:
+    """``n`` uniformly random recipes (each bracket on a component it joins), each
+    scheduled on its own when clingo finds a placement order for it."""
+    rng = random.Random(seed)
+    counts: Counter[str] = Counter()
+    best = None
+    t0 = time.perf_counter()
+    for _ in range(n):
+        hosts = {
+            b: rng.choice(sorted({c.component for c in design.joined(b)}))
+            for b, _t in design.brackets
+        }
+        recipe = build_recipe(design, hosts)
+        own = build_operations(task, design, scene, recipe)
+        order = plan_order(task, design, own, timeout=ORDER_CHECK)
+        counts[f"placement order {order.status}"] += 1
+        if order.status == "none":
+            continue
+        result = schedule_by_order(task, design, scene, recipe, per_recipe, seed=seed)
+        if result is not None and result[1].status.has_solution:
+            assert not validate(result[0].model, result[1])
+            best = result[1].makespan if best is None else min(best, result[1].makespan)
+    print(
+        f"{n} uniformly random recipes: "
+        + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
+        + f"; best makespan {'none' if best is None else f'{best:.1f} s'}; "
+        f"{time.perf_counter() - t0:.1f} s",
+        flush=True,
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--task", default="console")
@@ -161,6 +200,7 @@ def main() -> None:
     ap.add_argument("--per-recipe", type=float, default=30.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--no-layout", action="store_true", help="what-if: no mating rules")
+    ap.add_argument("--uniform", type=int, default=100, help="uniformly random recipes")
     args = ap.parse_args()
     task = load_task(ROOT / "tasks" / f"{args.task}.yaml")
     design = derive_designs(task).designs[0]
@@ -169,6 +209,8 @@ def main() -> None:
     scene = load_scene()
     if args.time_limit > 0:
         solve_60(task, design, scene, args.time_limit)
+    if args.uniform:
+        uniform_recipes(task, design, scene, args.uniform, args.per_recipe, args.seed)
     if args.recipes:
         random_recipes(task, design, scene, args.recipes, args.per_recipe, args.seed)
 

@@ -20,9 +20,9 @@ from __future__ import annotations
 import itertools
 import math
 from collections import defaultdict
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from functools import cached_property
+from functools import cache, cached_property
 
 import networkx as nx
 
@@ -54,6 +54,9 @@ SPOTS = "build_spots"
 
 MATING_TOLERANCE_DEG = 15.0
 """float: Two insertion directions closer than this can be mated by one straight move."""
+
+SAME_DIRECTION_DEG = 1e-6
+"""float: Directions closer than this are one approach."""
 
 
 class OperationsError(TmpError):
@@ -337,6 +340,15 @@ def build_operations(
     anchor_options = tuple(
         e for e in (anchors if anchors is not None else elements) if members.get(e) == [e]
     )
+    if not anchor_options:
+        raise OperationsError(
+            "no element may be the anchor: "
+            + (
+                f"{', '.join(anchors or ())} are parts of flats (joined at a spot, never the anchor)"
+                if anchors is not None
+                else "every component is part of a flat"
+            )
+        )
     choices.append(Choice("anchor", anchor_options))
 
     # ------------------------------------------------------------- build sub-tasks
@@ -694,8 +706,9 @@ def build_operations(
             cuts += _flat_cuts(e, members[e], inner[e], cand, joining)
     for cut in cuts:
         guards = tuple(Guard.pick(f"host:{x}", h) for x, h in cut.hosts if len(cand[x]) > 1)
-        if guards:
-            forbidden.append(Forbidden(guards, cut.reason))
+        # With its hosts fixed, a cut rules out every anchor: no schedule at all.
+        for g in [guards] if guards else [(Guard.pick("anchor", a),) for a in anchor_options]:
+            forbidden.append(Forbidden(g, cut.reason))
 
     # ---------------------------------------------- moves after a neighbour, mating
     neighbours: dict[str, set[str]] = defaultdict(set)
@@ -775,7 +788,7 @@ def build_operations(
 
     for e in elements:
         reqs = requirements[e]
-        if all(len(r.directions) == 1 for r in reqs):
+        if all(len(r.directions) == 1 for r in reqs) and _clustered(reqs):
             # One direction each: a move is impossible exactly when two of them disagree.
             for r1, r2 in _conflicting_pairs(reqs):
                 others = tuple(sorted({r1.other, r2.other}))
@@ -790,7 +803,7 @@ def build_operations(
         # A slot open in several ways: sets of three or more can conflict whose pairs
         # agree, so the move's approach is a choice, and each assembly forbids the
         # approaches it does not admit while its other element is in place.
-        approaches = _distinct([d for r in reqs for d in r.directions])
+        approaches = _distinct([d for r in reqs for d in r.directions], SAME_DIRECTION_DEG)
         if any(all(_admits(r, d) for r in reqs) for d in approaches):
             continue
         labels = [_fmt(d) for d in approaches]
@@ -896,7 +909,7 @@ def _flat_cuts(
     for picks in itertools.product(*(cand[x] for x in brackets)):
         host = dict(zip(brackets, picks, strict=True))
         active = [(h, c, ds) for x, h, c, ds in inner if host[x] == h]
-        if not any(_joins_in_order(members, active, order) for order in _orders(members)):
+        if not _joinable(tuple(members), active):
             joined = nx.Graph([(h, c) for h, c, _ds in active])
             joined.add_nodes_from(members)
             why = (
@@ -913,19 +926,15 @@ def _flat_cuts(
     return cuts
 
 
-def _orders(members: Sequence[str]) -> Iterator[tuple[str, ...]]:
-    return itertools.permutations(members)
-
-
-def _joins_in_order(
-    members: Sequence[str],
-    active: Sequence[tuple[str, str, tuple[Vec3, ...]]],
-    order: Sequence[str],
+def _joinable(
+    members: tuple[str, ...], active: Sequence[tuple[str, str, tuple[Vec3, ...]]]
 ) -> bool:
-    """Whether the members can join in ``order``: each after one it connects to, every
-    assembly with those already there made along one approach."""
-    there = {order[0]}
-    for m in order[1:]:
+    """Whether the members can be joined one by one, each after one it connects to and
+    moving onto those already there along one approach (the assemblies ``active``:
+    host, component, the component's directions). Dynamic programming over the sets
+    joined: a set can be joined when some member can join the rest last."""
+
+    def joins_last(m: str, there: frozenset[str]) -> bool:
         if not any((c == m and h in there) or (h == m and c in there) for h, c, _ds in active):
             return False
         reqs = [ds for h, c, ds in active if c == m and h in there and ds] + [
@@ -934,12 +943,17 @@ def _joins_in_order(
             if h == m and c in there and ds
         ]
         tries = [d for ds in reqs for d in ds] or [(0.0, 0.0, 1.0)]
-        if not any(
+        return any(
             all(any(_angle(a, d) <= MATING_TOLERANCE_DEG for a in ds) for ds in reqs) for d in tries
-        ):
-            return False
-        there.add(m)
-    return True
+        )
+
+    @cache
+    def feasible(joined: frozenset[str]) -> bool:
+        return len(joined) == 1 or any(
+            joins_last(m, joined - {m}) and feasible(joined - {m}) for m in sorted(joined)
+        )
+
+    return feasible(frozenset(members))
 
 
 @dataclass(frozen=True)
@@ -972,14 +986,24 @@ def _conflicting_pairs(
     ]
 
 
-def _distinct(ds: Sequence[Vec3]) -> list[Vec3]:
-    """The directions of ``ds`` in order, leaving out any within the tolerance of an
+def _distinct(ds: Sequence[Vec3], within: float) -> list[Vec3]:
+    """The directions of ``ds`` in order, leaving out any ``within`` degrees of an
     earlier one."""
     out: list[Vec3] = []
     for d in ds:
-        if all(_angle(d, o) > MATING_TOLERANCE_DEG for o in out):
+        if all(_angle(d, o) > within for o in out):
             out.append(d)
     return out
+
+
+def _clustered(reqs: Sequence[_Requirement]) -> bool:
+    """Whether any two directions are either the same or more than twice the tolerance
+    apart: then a set of assemblies suits one move exactly when each two of them do,
+    and pair rules say it all."""
+    ds = _distinct([d for r in reqs for d in r.directions], SAME_DIRECTION_DEG)
+    return all(
+        _angle(a, b) > 2 * MATING_TOLERANCE_DEG for i, a in enumerate(ds) for b in ds[i + 1 :]
+    )
 
 
 def _host_pairs(guards: Sequence[Guard]) -> tuple[tuple[str, str], ...]:

@@ -39,7 +39,13 @@ from asp.sequence import Order
 from asp.strategies import act, automorphisms, strategy_id
 from asp.task import Task
 from cpsat import Forbidden, Guard, Schedule, SchedulingModel, SolveStatus, solve, validate
-from tmp.operations import OperationsModel, build_operations, human_idle_bound, ramp_up_idle
+from tmp.operations import (
+    OperationsModel,
+    build_operations,
+    flat_units,
+    human_idle_bound,
+    ramp_up_idle,
+)
 from tmp.scene import Scene
 from tmp.sequence import (
     COST_UNITS_PER_SECOND,
@@ -56,9 +62,14 @@ ENUMERATE_LIMIT = 5000
 ORDER_SHARE = 0.1
 """float: The share of a plan's time limit (choose) for the placement order search."""
 
+ORDER_CONFLICTS_PER_SECOND = 20_000
+"""int: clingo's conflicts per second of that share: the order search stops at this
+budget (reproducible) or at the share's wall clock, whichever comes first (about
+30 000 conflicts a second on the console)."""
+
 SCHEDULE_SHARE = 0.3
 """float: The share for scheduling the recipe found in an order: two thirds for a
-better order and schedule by greedy schemes (at most ORDER_TRIES), a third for CP-SAT
+better order and schedule by greedy schemes (GREEDY_PER_SECOND), a third for CP-SAT
 in the best order."""
 
 OWN_SHARE = 0.3
@@ -67,9 +78,11 @@ best schedule so far. The rest goes to the whole model (hosts and anchor free), 
 with the best. The plan's time limit is also a cap on its wall-clock time (a search it
 stops is not reproducible)."""
 
-ORDER_TRIES = 2000
-"""int: Greedy schedules of the recipe found (other orders, other priorities) tried in
-search of a better one."""
+GREEDY_PER_SECOND = 30
+"""int: Greedy schedules of the recipe found (other orders, other priorities) tried per
+second of the greedy share, a count so that runs are reproducible: about a third of
+that share on the console (a greedy schedule of its 500 operations takes about 10 ms);
+the share's wall clock is a cap behind it."""
 
 CHECK_SHARE = 0.05
 """float: The share of a plan's wall-clock cap kept for reading and validating schedules."""
@@ -240,7 +253,8 @@ def schedule_one(
     every anchor: no schedule of this recipe beats it. Without ``explain``, a recipe with
     no schedule is not explained (the ranking does not need to know why).
     """
-    anchors = [e.id for e in recipe.elements]
+    flats = flat_units(design)
+    anchors = [e.id for e in recipe.elements if e.id not in flats]
     models = {
         a: _with_bound(build_operations(task, design, scene, recipe, anchors=(a,))) for a in anchors
     }
@@ -543,7 +557,9 @@ def _rank_chosen(
     cut_count = 0
     reason = ""
     while len(plans) < top:
-        order = plan_order(task, design, base, rules, excluded, ORDER_SHARE * time_limit)
+        order = plan_order(
+            task, design, base, rules, excluded, ORDER_SHARE * time_limit, _conflicts(time_limit)
+        )
         if order.status == "none":
             reason = why_no_order(base, order)
             break
@@ -556,7 +572,7 @@ def _rank_chosen(
             f"{order.cost / COST_UNITS_PER_SECOND:.1f} s), anchor {order.anchor}"
         )
         recipe = build_recipe(design, dict(order.hosts))
-        placed, schedules = _recipe_schedules(
+        placed, schedules, _bound = _recipe_schedules(
             task,
             design,
             scene,
@@ -703,15 +719,17 @@ def _recipe_schedules(
     workers: int,
     seed: int,
     deterministic: bool,
-) -> tuple[tuple[str, ...], list[tuple[OperationsModel, Schedule]]]:
+) -> tuple[tuple[str, ...], list[tuple[OperationsModel, Schedule]], float]:
     """A recipe scheduled from a placement order, from ``clock`` + ORDER_SHARE of
     ``time_limit``: greedy schemes over orders and priorities and CP-SAT in the best
     order (SCHEDULE_SHARE), then CP-SAT on the recipe's own model, the anchor and the
-    order free, hinted with the best (``own_share``). Returns the order and the
-    schedules found with their models, each checked by the validator."""
+    order free, hinted with the best (``own_share``). Returns the order, the schedules
+    found with their models, each checked by the validator, and the best bound proven
+    for the recipe (its own model's, or the human-side bound)."""
     anchored = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
     greedy_until = clock + (ORDER_SHARE + SCHEDULE_SHARE * 2 / 3) * time_limit
-    placed, ordered, start = best_order(anchored, order.order, ORDER_TRIES, seed, greedy_until)
+    tries = round(GREEDY_PER_SECOND * SCHEDULE_SHARE * 2 / 3 * time_limit)
+    placed, ordered, start = best_order(anchored, order.order, tries, seed, greedy_until)
     ordered = _with_bound(ordered)
     third = SCHEDULE_SHARE * time_limit / 3
     fixed = solve(
@@ -725,8 +743,9 @@ def _recipe_schedules(
         wall_limit=third,
     )
     found = [(ordered, s) for s in (start, fixed) if s is not None and s.status.has_solution]
+    own = _with_bound(build_operations(task, design, scene, recipe))
+    bound = own.model.known_lower_bound
     if found and own_share > 0:
-        own = _with_bound(build_operations(task, design, scene, recipe))
         best = min((s for _om, s in found), key=lambda s: s.makespan or math.inf)
         wall = clock + (ORDER_SHARE + SCHEDULE_SHARE + own_share) * time_limit
         free = solve(
@@ -741,9 +760,10 @@ def _recipe_schedules(
         )
         if free.status.has_solution:
             found.append((own, free))
+            bound = max(bound, free.lower_bound or 0.0)
     for om, s in found:
         _check(om, s)
-    return placed, found
+    return placed, found, bound
 
 
 def schedule_by_order(
@@ -768,10 +788,12 @@ def schedule_by_order(
     """
     clock = time.perf_counter()
     own = _with_bound(build_operations(task, design, scene, recipe))
-    order = plan_order(task, design, own, timeout=ORDER_SHARE * time_limit)
+    order = plan_order(
+        task, design, own, timeout=ORDER_SHARE * time_limit, conflicts=_conflicts(time_limit)
+    )
     if order.status in ("none", "unknown"):
         return None
-    _placed, options = _recipe_schedules(
+    _placed, options, proven = _recipe_schedules(
         task,
         design,
         scene,
@@ -787,9 +809,6 @@ def schedule_by_order(
     if not options:
         return own, no_schedule(own.model, seed, workers, time_limit)
     om, best = min(options, key=lambda o: o[1].makespan or math.inf)
-    proven = max(
-        [own.model.known_lower_bound, *(s.lower_bound or 0.0 for m, s in options if m is own)]
-    )
     assert best.makespan is not None
     return om, replace(
         best,
@@ -797,6 +816,11 @@ def schedule_by_order(
         lower_bound=proven,
         gap=(best.makespan - proven) / best.makespan if best.makespan else 0.0,
     )
+
+
+def _conflicts(time_limit: float) -> int:
+    """clingo's budget for the placement order search of a plan."""
+    return max(1, round(ORDER_CONFLICTS_PER_SECOND * ORDER_SHARE * time_limit))
 
 
 def _check(om: OperationsModel, s: Schedule) -> None:

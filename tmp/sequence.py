@@ -52,6 +52,7 @@ def host_costs(om: OperationsModel) -> tuple[HostCost, ...]:
     kinds = {a.name: a.kind for a in om.model.agents}
     build: dict[tuple[str, str, str], float] = {}
     assembly: dict[tuple[str, str], float] = {}
+    hosted: dict[tuple[str, str], float] = {}
     for op in om.model.operations:
         meaning = om.op(op.id)
         if meaning.bracket is None:
@@ -59,7 +60,11 @@ def host_costs(om: OperationsModel) -> tuple[HostCost, ...]:
         seconds = min(
             o.seconds * sum(1 for a in o.agents if kinds.get(a, a) == "human") for o in op.options
         )
-        if meaning.assembly is not None:
+        if meaning.assembly is not None and meaning.host is not None:
+            # made only under this host (a flat's assemblies): counted for it alone
+            key = (meaning.bracket, meaning.host)
+            hosted[key] = hosted.get(key, 0.0) + seconds
+        elif meaning.assembly is not None:
             other = next(a.other for a in om.assemblies if a.id == meaning.assembly)
             key = (meaning.bracket, other)
             assembly[key] = assembly.get(key, 0.0) + seconds
@@ -69,7 +74,9 @@ def host_costs(om: OperationsModel) -> tuple[HostCost, ...]:
     out = []
     for bracket, hosts in om.candidates:
         for h in hosts:
-            joined = sum(s for (b, c), s in assembly.items() if b == bracket and c != h)
+            joined = hosted.get((bracket, h), 0.0) + sum(
+                s for (b, c), s in assembly.items() if b == bracket and c != h
+            )
             out.append(
                 HostCost(
                     bracket,
@@ -93,11 +100,13 @@ def plan_order(
     rules: Sequence[str | Path] = (),
     cuts: Sequence[Sequence[tuple[str, str]]] = (),
     timeout: float = 10.0,
+    conflicts: int | None = None,
 ) -> Order:
     """The cheapest placement order for the hosts and anchors that ``om`` allows.
 
     The hosts satisfy the user's ``rules``; each cut is a set of (bracket, host) that
-    may not all hold. ``timeout`` is in wall-clock seconds.
+    may not all hold. ``timeout`` is in wall-clock seconds; ``conflicts``, a budget
+    in clingo's conflicts, makes an unproven result reproducible.
     """
     anchors = next(c.options for c in om.model.choices if c.name == "anchor")
     return find_order(
@@ -111,6 +120,7 @@ def plan_order(
         (*(c.hosts for c in om.cuts), *cuts),
         timeout,
         dict(om.units),
+        conflicts,
     )
 
 
@@ -121,12 +131,16 @@ def why_no_order(om: OperationsModel, order: Order) -> str:
         cut = next((c for c in om.cuts if all(fixed.get(b) == h for b, h in c.hosts)), None)
         if cut is not None:
             return cut.reason
-        if om.cuts:
-            return (
-                "no recipe has a placement order: under the rules, no choice of hosts lets "
-                f"every flat be joined at its spot (for example, {om.cuts[0].reason})"
-            )
-        return "no further recipe has a placement order (the rules or the cuts exclude the rest)"
+        flats = (
+            f", and the host choices under which a flat cannot be joined (for example, "
+            f"{om.cuts[0].reason})"
+            if om.cuts
+            else ""
+        )
+        return (
+            "no further recipe has a placement order: whatever the mating rules, the rules "
+            f"and the strategies already found exclude the rest{flats}"
+        )
     core = set(order.core)
     example = next(
         (r.reason for r in om.mating if r.element in core and core.issuperset(r.neighbours)), ""

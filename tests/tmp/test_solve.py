@@ -162,4 +162,4 @@ def test_a_recipe_without_placement_order_is_explained_at_once(
     assert "the flat P_bottom_mid" in out and "do not join all its members" in out
     code = main(["schedule", str(ROOT / "tasks" / "chair.yaml"), "-q"])
     out = capsys.readouterr().out
-    assert code == 1 and "placement order" in out and "needs the approach" in out, out
+    assert code == 1 and "placement order" in out and "needs (" in out, out
