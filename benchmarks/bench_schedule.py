@@ -7,7 +7,8 @@ Usage: .venv/bin/python benchmarks/bench_schedule.py [--time-limit S] [--skip-ta
    worker, seed 0): status, makespan, bound, wall time, and the totals.
 2. The shelf recipe with every T on the top panel and every S90 on the lower panel.
 3. One recipe per object: the concurrent makespan against the sequential lead time
-   (the sum of all durations, the seed's measure).
+   (the sum of all durations, the seed's measure); the console's recipe scheduled by
+   ``tmp.plans.schedule_by_order`` in CONSOLE_TIME_LIMIT seconds.
 """
 
 from __future__ import annotations
@@ -21,10 +22,12 @@ from asp.recipes import build_recipe, enumerate_recipes
 from asp.task import load_task
 from tmp.operations import build_operations
 from tmp.pipeline import schedule_recipe
+from tmp.plans import schedule_by_order, sequential_time
 from tmp.scene import load_scene
 from tmp.sequence import plan_order, why_no_order
 
 ROOT = Path(__file__).resolve().parent.parent
+CONSOLE_TIME_LIMIT = 60.0
 
 
 def run(name, recipe, time_limit, workers=1, deterministic=True):
@@ -88,6 +91,22 @@ def main() -> None:
         if order.status == "none":
             # No placement order under the mating rules: no schedule, and clingo says why.
             print(f"{name}: recipe {r.id}: no placement order: {why_no_order(om, order)[:300]}", flush=True)
+            continue
+        if name == "console":
+            # Too large for the search over its 27 anchors: scheduled from clingo's
+            # order as the choose method does (tmp.plans.schedule_by_order), 60 s.
+            t0 = time.perf_counter()
+            result = schedule_by_order(task, design, load_scene(), r, CONSOLE_TIME_LIMIT)
+            wall = time.perf_counter() - t0
+            assert result is not None
+            s = result[1]
+            seq = sequential_time(s)
+            print(
+                f"{name}: recipe {r.id}: {s.status} makespan {s.makespan:.1f} s (bound "
+                f"{s.lower_bound:.1f}) vs sequential {seq:.1f} s: {seq / s.makespan:.2f}x; "
+                f"wall {wall:.1f} s",
+                flush=True,
+            )
             continue
         res, wall = run(name, r, args.time_limit, **opts)
         s = res.schedule

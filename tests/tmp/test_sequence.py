@@ -256,3 +256,13 @@ def test_rank_choose_on_the_table() -> None:
         assert not validate(plan.operations.model, s)
         assert 0 < s.lower_bound <= s.makespan
         assert s.gap == pytest.approx((s.makespan - s.lower_bound) / s.makespan)
+
+
+def test_a_conflict_budget_makes_the_order_reproducible() -> None:
+    """The console's cheapest order is not proven within a small budget; stopped by
+    clingo's conflicts rather than the clock, the order found is the same each time."""
+    task, design = _load("console")
+    base = build_operations(task, design, SCENE)
+    first = plan_order(task, design, base, timeout=60, conflicts=15_000)
+    again = plan_order(task, design, base, timeout=60, conflicts=15_000)
+    assert first.status == "found" and first == again
