@@ -571,33 +571,34 @@ def build_operations(
             variants_a = [(f"@{h}", [h], hosting(x, h)) for h in others]
         for suffix, hosts, ga in variants_a:
             owner = fixed_host or (hosts[0] if suffix else c)
-            if unit(hosts[0]) == unit(c):
+            inside = unit(hosts[0]) == unit(c)
+            where = "build_spot" if inside else "object"
+            zone = f"build:{unit(c)}" if inside else "object"
+            snap = add(
+                Operation(
+                    f"snap:{aid}{suffix}",
+                    "snap",
+                    durations("snap", where, bracket=btype, slot=conn.slot, component=kind),
+                    (zone,),
+                    ga,
+                    f"snap {aid}",
+                ),
+                OpInfo(
+                    f"snap:{aid}{suffix}",
+                    "snap",
+                    f"assembly:{aid}",
+                    owner,
+                    where,
+                    bracket=x,
+                    assembly=aid,
+                    label=f"snap {c}.{conn.attach_point} into {x}"
+                    + (" at the spot" if inside else ""),
+                    host=hosts[0] if suffix else None,
+                ),
+            )
+            if inside:
                 h = hosts[0]
                 e = unit(c)
-                zone = f"build:{e}"
-                snap = add(
-                    Operation(
-                        f"snap:{aid}{suffix}",
-                        "snap",
-                        durations(
-                            "snap", "build_spot", bracket=btype, slot=conn.slot, component=kind
-                        ),
-                        (zone,),
-                        ga,
-                        f"snap {aid}",
-                    ),
-                    OpInfo(
-                        f"snap:{aid}{suffix}",
-                        "snap",
-                        f"assembly:{aid}",
-                        owner,
-                        "build_spot",
-                        bracket=x,
-                        assembly=aid,
-                        label=f"snap {c}.{conn.attach_point} into {x} at the spot",
-                        host=h,
-                    ),
-                )
                 prec += [
                     Precedence(bodies[(c, "spot")], snap, reason=f"{c} is at the spot"),
                     Precedence(bodies[(h, "spot")], snap, reason=f"{h} is at the spot"),
@@ -624,27 +625,6 @@ def build_operations(
                 ]
                 inner[e].append((x, h, c, directions))
                 continue
-            snap = add(
-                Operation(
-                    f"snap:{aid}{suffix}",
-                    "snap",
-                    durations("snap", "object", bracket=btype, slot=conn.slot, component=kind),
-                    ("object",),
-                    ga,
-                    f"snap {aid}",
-                ),
-                OpInfo(
-                    f"snap:{aid}{suffix}",
-                    "snap",
-                    f"assembly:{aid}",
-                    owner,
-                    "object",
-                    bracket=x,
-                    assembly=aid,
-                    label=f"snap {c}.{conn.attach_point} into {x}",
-                    host=hosts[0] if suffix else None,
-                ),
-            )
             for p in placed[unit(c)]:
                 prec.append(Precedence(p, snap, reason=f"{c} is in place before {aid} is snapped"))
             for h in hosts:
