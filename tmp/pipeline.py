@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from asp.design import Design, derive_designs
-from asp.recipes import Recipe, build_recipe, enumerate_recipes
+from asp.recipes import Recipe, build_recipe, count_without_rules, enumerate_recipes
 from asp.task import Task, load_task
 from cpsat import Schedule, SolveStatus, plot_gantt, validate
 from tmp.errors import TmpError
@@ -75,6 +75,15 @@ def find_recipe(task: Task, design: Design, spec: str | None) -> Recipe:
             if h not in {c.component for c in design.joined(b)}:
                 raise RecipeNotFound(f"--recipe: {b} does not join {h!r}")
         return build_recipe(design, hosts)
+    if spec and task.parts_mode != "manual":
+        total = count_without_rules(design)
+        if total > RECIPE_SEARCH_LIMIT:
+            # An id names a hash of the hosts: with this many recipes, no search finds it.
+            raise RecipeNotFound(
+                f"--recipe: {task.path} has {total} recipes, too many to find {spec!r} by "
+                "its id; give the hosts instead (--recipe BRACKET=HOST,..., every bracket "
+                "once; plans.json lists them)"
+            )
     result = enumerate_recipes(task, design, limit=RECIPE_SEARCH_LIMIT if spec else 1)
     if spec is None:
         if not result.recipes:
@@ -107,6 +116,12 @@ class Scheduled:
     reason: str = ""  # why there is no schedule, when no placement order exists
 
 
+LARGE_RECIPE = 300
+"""int: Recipes with more candidate operations than this are scheduled from clingo's
+placement order (the console's have about 500; the chair's, the largest of the rest,
+about 160)."""
+
+
 def schedule_recipe(
     task: Task,
     design: Design,
@@ -117,13 +132,17 @@ def schedule_recipe(
     seed: int = 0,
     deterministic: bool = True,
 ) -> Scheduled:
-    """Schedule one recipe (tmp.plans.schedule_one) and validate the result.
+    """Schedule one recipe and validate the result.
 
     A recipe with no placement order under the mating rules (tmp.sequence, clingo) has
-    no schedule; that is found out first, in about a second, and said in words.
+    no schedule; that is found out first, in about a second, and said in words. A
+    recipe of up to LARGE_RECIPE operations is scheduled by the branch and bound over
+    its anchors (tmp.plans.schedule_one, ``time_limit`` per solve); a larger one (the
+    console's) from clingo's placement order (tmp.plans.schedule_by_order,
+    ``time_limit`` in all), since one solve per anchor would take far too long.
     """
     from tmp.operations import build_operations
-    from tmp.plans import no_schedule, schedule_one
+    from tmp.plans import no_schedule, schedule_by_order, schedule_one
     from tmp.sequence import plan_order, why_no_order
 
     whole = build_operations(task, design, scene, recipe)
@@ -132,7 +151,15 @@ def schedule_recipe(
         empty = no_schedule(whole.model, seed, workers, time_limit)
         return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))
 
-    result = schedule_one(task, design, scene, recipe, time_limit, workers, seed, deterministic)
+    if len(whole.model.operations) > LARGE_RECIPE:
+        result = schedule_by_order(
+            task, design, scene, recipe, time_limit, workers, seed, deterministic
+        )
+        if result is None:
+            empty = no_schedule(whole.model, seed, workers, time_limit)
+            return Scheduled(whole, empty, (), 0.0, "no placement order found in time")
+    else:
+        result = schedule_one(task, design, scene, recipe, time_limit, workers, seed, deterministic)
     assert result is not None  # without a cutoff there is always a result
     om, schedule = result
     violations: tuple[str, ...] = ()

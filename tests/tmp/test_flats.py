@@ -162,3 +162,20 @@ def test_schedule_by_order() -> None:
     assert 0 < s.lower_bound <= s.makespan
     hosts.update(E1="D_n", E2="D_s")
     assert schedule_by_order(task, design, SCENE, build_recipe(design, hosts), 4) is None
+
+
+def test_schedule_a_console_recipe_from_the_cli(capsys: pytest.CaptureFixture[str]) -> None:
+    """A console recipe is scheduled from clingo's order (too large for one solve per
+    anchor); its id cannot be searched among 1.8e11 recipes, so it is named by hosts,
+    and an id says so at once (exit 2)."""
+    from tmp.cli import main
+
+    task, design = _load("console")
+    base = build_operations(task, design, SCENE)
+    order = plan_order(task, design, base, timeout=30, conflicts=15_000)
+    hosts = ",".join(f"{b}={h}" for b, h in order.hosts)
+    path = str(ROOT / "tasks" / "console.yaml")
+    assert main(["schedule", path, "--recipe", hosts, "--time-limit", "6", "-q"]) == 0
+    assert "feasible" in capsys.readouterr().out
+    assert main(["schedule", path, "--recipe", "r0f01c9b598", "-q"]) == 2
+    assert "too many to find" in capsys.readouterr().err
