@@ -1139,6 +1139,41 @@ def ramp_up_idle(om: OperationsModel, time_limit: float = 1.0) -> float:
     return idle
 
 
+def robot_load_bound(om: OperationsModel) -> float:
+    """A lower bound on the makespan from the robots' side, in seconds: the least, over
+    the anchors, of the robot work that must be done, shared among the robots.
+
+    An operation counts when every way to do it takes a robot and its only guards are
+    the anchor's (others, such as a route or a host, may leave it out: not counted).
+    Robot-bound tasks (many transfers, little human work) need it; the shipped objects
+    are bound by the human's side.
+    """
+    model = om.model
+    kinds = {a.name: a.kind for a in model.agents}
+    robots = sum(1 for k in kinds.values() if k == "robot")
+    if not robots:
+        return 0.0
+    work: list[tuple[Operation, float]] = []
+    for op in model.operations:
+        if any(g.name != "anchor" for g in op.guard):
+            continue
+        per_option = [
+            o.seconds * sum(1 for a in o.agents if kinds.get(a, a) == "robot") for o in op.options
+        ]
+        if min(per_option) > 0:
+            work.append((op, min(per_option)))
+    anchors = next((c.options for c in model.choices if c.name == "anchor"), ())
+    if not anchors:
+        return 0.0
+    return min(math.fsum(w for op, w in work if _present_with(op, a)) / robots for a in anchors)
+
+
+def recipe_bound(om: OperationsModel, ramp: float = 0.0) -> float:
+    """The better of the human-side bound (with ``ramp``, :func:`ramp_up_idle`) and the
+    robots' load."""
+    return max(human_idle_bound(om, ramp), robot_load_bound(om))
+
+
 def _present_with(op: Operation, anchor: str) -> bool:
     """Whether ``op`` is present when ``anchor`` is the anchor (other guards: maybe)."""
     return not any(g.name == "anchor" and (g.option == anchor) == g.negated for g in op.guard)

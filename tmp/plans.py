@@ -43,8 +43,8 @@ from tmp.operations import (
     OperationsModel,
     build_operations,
     flat_units,
-    human_idle_bound,
     ramp_up_idle,
+    recipe_bound,
 )
 from tmp.scene import Scene
 from tmp.sequence import (
@@ -130,8 +130,9 @@ class Ranking:
 
 
 def _with_bound(om: OperationsModel) -> OperationsModel:
-    """The model with the human-side bound (tmp.operations) as a known lower bound."""
-    bound = human_idle_bound(om)
+    """The model with the recipe's proven bound (tmp.operations.recipe_bound: the
+    human's side or the robots' load) as a known lower bound."""
+    bound = recipe_bound(om)
     if bound <= 0:
         return om
     return replace(om, model=replace(om.model, known_lower_bound=bound))
@@ -190,7 +191,7 @@ def _solve_anchor(
     if s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE):
         return s
     # A sharper human-side bound, worth its short solves only now.
-    ramped = human_idle_bound(om, ramp_up_idle(om))
+    ramped = recipe_bound(om, ramp_up_idle(om))
     if ramped > om.model.known_lower_bound:
         om = replace(om, model=replace(om.model, known_lower_bound=ramped))
         s = replace(s, lower_bound=max(s.lower_bound, ramped))
@@ -242,7 +243,7 @@ def schedule_one(
 ) -> tuple[OperationsModel, Schedule] | None:
     """The best schedule of one recipe, validated: branch and bound over the anchor.
 
-    Each anchor gives a smaller model with its own proven bound (human_idle_bound);
+    Each anchor gives a smaller model with its own proven bound (tmp.operations.recipe_bound);
     anchors are solved from the lowest bound up, each with the whole ``time_limit``
     (twice when the symmetry-broken second solve runs), skipping an anchor whose model
     is the mirror image of one solved (tmp.symmetry.mirror),
@@ -386,7 +387,7 @@ class _Done:
 
     recipe: Recipe
     strategy: str
-    bound: float  # human_idle_bound of the recipe
+    bound: float  # recipe_bound of the recipe
     result: tuple[OperationsModel, Schedule] | None = None  # None: not scheduled
     why: str = ""  # why it was not scheduled
     mirror_of: str = ""  # the recipe scheduled whose model is this one's, renamed
@@ -409,7 +410,7 @@ def _rank_enumerated(
 ) -> Ranking:
     """Best-first branch and bound over the recipes, one plan per strategy.
 
-    Every recipe has a proven bound (``human_idle_bound``, cheap). Recipes are taken
+    Every recipe has a proven bound (``recipe_bound``: the human's side or the robots' load, cheap). Recipes are taken
     from the lowest bound up. The threshold is the ``top``-th best strategy makespan
     found so far: a recipe whose bound reaches it cannot enter the best ``top``, nor
     can one whose bound reaches its own strategy's best, so neither is scheduled. The
@@ -424,7 +425,7 @@ def _rank_enumerated(
     for r in recipes:
         sid = r.strategy or strategy_id(design, group, dict(r.hosts))
         full[r.id] = build_operations(task, design, scene, r)
-        done.append(_Done(r, sid, human_idle_bound(full[r.id])))
+        done.append(_Done(r, sid, recipe_bound(full[r.id])))
     say(f"{task.name}: {len(recipes)} recipes bounded; best-first branch and bound")
     done.sort(key=lambda d: (d.bound, d.strategy, d.recipe.id))
     best: dict[str, tuple[float, str]] = {}  # strategy -> (makespan, recipe id)
@@ -548,7 +549,7 @@ def _rank_chosen(
     domains = host_domains(task, design, rules) if checked else None
     say(f"{task.name}: choosing the recipe: its placement order by clingo, then CP-SAT")
     base = build_operations(task, design, scene, candidates=domains)
-    bound = human_idle_bound(base)
+    bound = recipe_bound(base)
     cuts: list[Forbidden] = []  # for CP-SAT: rejected recipes, strategies found
     excluded: list[tuple[tuple[str, str], ...]] = []  # for clingo: strategies found
     variable = [b for b, hs in base.candidates if len(hs) > 1]

@@ -15,7 +15,13 @@ from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
 from asp.task import load_task
 from cpsat import SolveStatus, solve, validate
-from tmp.operations import MATING_TOLERANCE_DEG, build_operations, flat_units, human_idle_bound
+from tmp.operations import (
+    MATING_TOLERANCE_DEG,
+    build_operations,
+    flat_units,
+    human_idle_bound,
+    robot_load_bound,
+)
 from tmp.plans import rank, schedule_by_order
 from tmp.scene import load_scene
 from tmp.sequence import approach_in, plan_order
@@ -135,6 +141,8 @@ def test_the_human_side_bound_is_sound_with_flats(index: int) -> None:
     s = solve(om.model, time_limit=20)
     assert s.status == SolveStatus.OPTIMAL
     assert 0 < human_idle_bound(om) <= s.makespan + 1e-9
+    # the tiny flat is robot-bound: the robots' load is the sharper bound, and sound
+    assert human_idle_bound(om) < robot_load_bound(om) <= s.makespan + 1e-9
 
 
 def test_the_console_has_a_plan() -> None:
