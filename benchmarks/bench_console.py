@@ -107,7 +107,7 @@ def random_recipes(task, design, scene, n: int, per_recipe: float, seed: int) ->
     """
     rng = random.Random(seed)
     base = build_operations(task, design, scene)
-    anchors = next(c.options for c in base.model.choices if c.name == "anchor")
+    anchors = base.options("anchor")
     counts: Counter[str] = Counter()
     seen: set[tuple] = set()
     best = None

@@ -30,7 +30,7 @@ NODE_TYPES = ("task", "assembly_subtask", "build_subtask", "operation")
 def default_anchor(om: OperationsModel) -> str:
     """The element with the most hosted brackets (the first such) among those that may
     be the anchor, a natural base."""
-    anchors = set(next(c.options for c in om.model.choices if c.name == "anchor"))
+    anchors = set(om.options("anchor"))
     return max((e for e in om.recipe.elements if e.id in anchors), key=lambda e: len(e.brackets)).id
 
 

@@ -145,6 +145,26 @@ class OperationsModel:
     def _unit_of(self) -> dict[str, str]:
         return dict(self.units)
 
+    def options(self, choice: str) -> tuple[str, ...]:
+        """The options of one choice of the model (``anchor``, ``approach:E``, ...); ()
+        when there is no such choice."""
+        return self._options.get(choice, ())
+
+    @cached_property
+    def _options(self) -> dict[str, tuple[str, ...]]:
+        return {c.name: c.options for c in self.model.choices}
+
+    def rules_of(self, element: str) -> tuple[MatingRule, ...]:
+        """The mating rules of one element's move."""
+        return self._rules_of.get(element, ())
+
+    @cached_property
+    def _rules_of(self) -> dict[str, tuple[MatingRule, ...]]:
+        grouped: dict[str, list[MatingRule]] = defaultdict(list)
+        for r in self.mating:
+            grouped[r.element].append(r)
+        return {e: tuple(rs) for e, rs in grouped.items()}
+
 
 def template_for(
     task: Task,
@@ -783,9 +803,9 @@ def build_operations(
         # A slot open in several ways: sets of three or more can conflict whose pairs
         # agree, so the move's approach is a choice, and each assembly forbids the
         # approaches it does not admit while its other element is in place.
-        approaches = _distinct([d for r in reqs for d in r.directions], SAME_DIRECTION_DEG)
-        if any(all(_admits(r, d) for r in reqs) for d in approaches):
+        if _one_approach([r.directions for r in reqs]):
             continue
+        approaches = _distinct([d for r in reqs for d in r.directions], SAME_DIRECTION_DEG)
         labels = [_fmt(d) for d in approaches]
         choices.append(Choice(f"approach:{e}", tuple(labels)))
         for r in reqs:
@@ -922,10 +942,7 @@ def _joinable(
             for h, c, ds in active
             if h == m and c in there and ds
         ]
-        tries = [d for ds in reqs for d in ds] or [(0.0, 0.0, 1.0)]
-        return any(
-            all(any(_angle(a, d) <= MATING_TOLERANCE_DEG for a in ds) for ds in reqs) for d in tries
-        )
+        return _one_approach(reqs)
 
     @cache
     def feasible(joined: frozenset[str]) -> bool:
@@ -948,7 +965,21 @@ class _Requirement:
 
 
 def _admits(r: _Requirement, d: Vec3) -> bool:
-    return any(_angle(a, d) <= MATING_TOLERANCE_DEG for a in r.directions)
+    return _within(r.directions, d)
+
+
+def _within(directions: Sequence[Vec3], d: Vec3) -> bool:
+    """Whether a move along ``d`` suits one of ``directions`` (within the tolerance)."""
+    return any(_angle(a, d) <= MATING_TOLERANCE_DEG for a in directions)
+
+
+def _one_approach(direction_sets: Sequence[Sequence[Vec3]]) -> bool:
+    """Whether one of the directions named suits every set (true when there is none)."""
+    if not direction_sets:
+        return True
+    return any(
+        all(_within(ds, d) for ds in direction_sets) for dirs in direction_sets for d in dirs
+    )
 
 
 def _conflicting_pairs(
@@ -1069,7 +1100,7 @@ def human_idle_bound(om: OperationsModel, ramp: float = 0.0) -> float:
     if humans == 1:
         head = max(head, ramp)
     cand = dict(om.candidates)
-    anchors = next(c.options for c in model.choices if c.name == "anchor")
+    anchors = om.options("anchor")
     best = math.inf
     for anchor in anchors:
         # build[x][h]: the bracket's build operations on host h; asm[x][c]: its assembly to c.
@@ -1114,7 +1145,7 @@ def ramp_up_idle(om: OperationsModel, time_limit: float = 1.0) -> float:
     what they prove (CP-SAT's bound, not a schedule found) is what counts.
     """
     model = om.model
-    anchors = next((c.options for c in model.choices if c.name == "anchor"), ())
+    anchors = om.options("anchor")
     kinds = {a.name: a.kind for a in model.agents}
     if len(anchors) != 1 or sum(1 for k in kinds.values() if k == "human") != 1:
         return 0.0
@@ -1162,7 +1193,7 @@ def robot_load_bound(om: OperationsModel) -> float:
         ]
         if min(per_option) > 0:
             work.append((op, min(per_option)))
-    anchors = next((c.options for c in model.choices if c.name == "anchor"), ())
+    anchors = om.options("anchor")
     if not anchors:
         return 0.0
     return min(math.fsum(w for op, w in work if _present_with(op, a)) / robots for a in anchors)

@@ -53,6 +53,7 @@ def host_costs(om: OperationsModel) -> tuple[HostCost, ...]:
     build: dict[tuple[str, str, str], float] = {}
     assembly: dict[tuple[str, str], float] = {}
     hosted: dict[tuple[str, str], float] = {}
+    other_of = {a.id: a.other for a in om.assemblies}
     for op in om.model.operations:
         meaning = om.op(op.id)
         if meaning.bracket is None:
@@ -65,8 +66,7 @@ def host_costs(om: OperationsModel) -> tuple[HostCost, ...]:
             key = (meaning.bracket, meaning.host)
             hosted[key] = hosted.get(key, 0.0) + seconds
         elif meaning.assembly is not None:
-            other = next(a.other for a in om.assemblies if a.id == meaning.assembly)
-            key = (meaning.bracket, other)
+            key = (meaning.bracket, other_of[meaning.assembly])
             assembly[key] = assembly.get(key, 0.0) + seconds
         else:
             key3 = (meaning.bracket, meaning.element, meaning.where)
@@ -108,7 +108,7 @@ def plan_order(
     may not all hold. ``timeout`` is in wall-clock seconds; ``conflicts``, a budget
     in clingo's conflicts, makes an unproven result reproducible.
     """
-    anchors = next(c.options for c in om.model.choices if c.name == "anchor")
+    anchors = om.options("anchor")
     return find_order(
         task,
         design,
@@ -190,8 +190,8 @@ def is_order(om: OperationsModel, order: Sequence[str]) -> bool:
 def approach_in(om: OperationsModel, element: str, placed: set[str]) -> str | None:
     """An approach along which ``element`` can move with ``placed`` in place: ``""`` when
     its approach is no choice, None when no move is possible."""
-    rules = [r for r in om.mating if r.element == element and placed.issuperset(r.neighbours)]
-    options = next((c.options for c in om.model.choices if c.name == f"approach:{element}"), ())
+    rules = [r for r in om.rules_of(element) if placed.issuperset(r.neighbours)]
+    options = om.options(f"approach:{element}")
     if not options:
         return None if rules else ""
     return next((a for a in options if all(r.approach not in (None, a) for r in rules)), None)
