@@ -146,19 +146,25 @@ def schedule_recipe(
     from tmp.sequence import plan_order, why_no_order
 
     whole = build_operations(task, design, scene, recipe)
-    order = plan_order(task, design, whole, timeout=time_limit)
-    if order.status == "none":
-        empty = no_schedule(whole.model, seed, workers, time_limit)
-        return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))
-
     if len(whole.model.operations) > LARGE_RECIPE:
         result = schedule_by_order(
-            task, design, scene, recipe, time_limit, workers, seed, deterministic
+            task, design, scene, recipe, time_limit, workers, seed, deterministic, own=whole
         )
         if result is None:
+            # Say why: clingo again, now with the whole time limit to prove there is none.
+            order = plan_order(task, design, whole, timeout=time_limit)
+            reason = (
+                why_no_order(whole, order)
+                if order.status == "none"
+                else "no placement order found within the time limit"
+            )
             empty = no_schedule(whole.model, seed, workers, time_limit)
-            return Scheduled(whole, empty, (), 0.0, "no placement order found in time")
+            return Scheduled(whole, empty, (), 0.0, reason)
     else:
+        order = plan_order(task, design, whole, timeout=time_limit)
+        if order.status == "none":
+            empty = no_schedule(whole.model, seed, workers, time_limit)
+            return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))
         result = schedule_one(task, design, scene, recipe, time_limit, workers, seed, deterministic)
     assert result is not None  # without a cutoff there is always a result
     om, schedule = result

@@ -578,6 +578,7 @@ def _rank_chosen(
             design,
             scene,
             recipe,
+            _with_bound(build_operations(task, design, scene, recipe)),
             order,
             clock,
             time_limit,
@@ -631,13 +632,7 @@ def _rank_chosen(
             reason = "no schedule of the placement order found within the time limit"
             break
         om, s, recipe = min(found, key=lambda f: f[1].makespan)
-        proven = max(bound, whole.lower_bound)
-        s = replace(
-            s,
-            status=SolveStatus.OPTIMAL if proven >= s.makespan - 1e-9 else SolveStatus.FEASIBLE,
-            lower_bound=proven,
-            gap=(s.makespan - proven) / s.makespan if s.makespan else 0.0,
-        )
+        s = _proven(s, max(bound, whole.lower_bound))
         hosts = dict(recipe.hosts)
         sid = strategy_id(design, group, hosts)
         recipe = replace(recipe, strategy=sid)
@@ -713,6 +708,7 @@ def _recipe_schedules(
     design: Design,
     scene: Scene,
     recipe: Recipe,
+    own: OperationsModel,
     order: Order,
     clock: float,
     time_limit: float,
@@ -723,10 +719,11 @@ def _recipe_schedules(
 ) -> tuple[tuple[str, ...], list[tuple[OperationsModel, Schedule]], float]:
     """A recipe scheduled from a placement order, from ``clock`` + ORDER_SHARE of
     ``time_limit``: greedy schemes over orders and priorities and CP-SAT in the best
-    order (SCHEDULE_SHARE), then CP-SAT on the recipe's own model, the anchor and the
-    order free, hinted with the best (``own_share``). Returns the order, the schedules
-    found with their models, each checked by the validator, and the best bound proven
-    for the recipe (its own model's, or the human-side bound)."""
+    order (SCHEDULE_SHARE), then CP-SAT on the recipe's own model ``own`` (with its
+    bound, :func:`_with_bound`), the anchor and the order free, hinted with the best
+    (``own_share``). Returns the order, the schedules found with their models, each
+    checked by the validator, and the best bound proven for the recipe (its own
+    model's, or the recipe bound)."""
     anchored = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
     greedy_until = clock + (ORDER_SHARE + SCHEDULE_SHARE * 2 / 3) * time_limit
     tries = round(GREEDY_PER_SECOND * SCHEDULE_SHARE * 2 / 3 * time_limit)
@@ -744,7 +741,6 @@ def _recipe_schedules(
         wall_limit=third,
     )
     found = [(ordered, s) for s in (start, fixed) if s is not None and s.status.has_solution]
-    own = _with_bound(build_operations(task, design, scene, recipe))
     bound = own.model.known_lower_bound
     if found and own_share > 0:
         best = min((s for _om, s in found), key=lambda s: s.makespan or math.inf)
@@ -776,19 +772,21 @@ def schedule_by_order(
     workers: int = 1,
     seed: int = 0,
     deterministic: bool = True,
+    own: OperationsModel | None = None,
 ) -> tuple[OperationsModel, Schedule] | None:
     """One recipe scheduled the way the choose method schedules the recipe it finds,
-    for recipes too large for :func:`schedule_one`'s search over anchors.
+    for recipes too large for :func:`schedule_one`'s search over anchors; ``own`` is
+    the recipe's operations model when the caller has built it already.
 
     clingo finds the recipe's cheapest anchor and placement order; the recipe is
     scheduled from it (:func:`_recipe_schedules`: greedy schemes and CP-SAT in that
     order, then the recipe's model with the anchor and the order free, hinted), the
     last search getting what the choose method gives the whole model. ``time_limit``
-    is also a wall-clock cap. Returns the model and the best schedule, its bound the better of CP-SAT's and
-    the human-side bound, or None when the recipe has no placement order.
+    is also a wall-clock cap. Returns the model and the best schedule, its bound the
+    better of CP-SAT's and the recipe bound, or None when no placement order was found.
     """
     clock = time.perf_counter()
-    own = _with_bound(build_operations(task, design, scene, recipe))
+    own = _with_bound(own or build_operations(task, design, scene, recipe))
     order = plan_order(
         task, design, own, timeout=ORDER_SHARE * time_limit, conflicts=_conflicts(time_limit)
     )
@@ -799,6 +797,7 @@ def schedule_by_order(
         design,
         scene,
         recipe,
+        own,
         order,
         clock,
         time_limit,
@@ -810,12 +809,18 @@ def schedule_by_order(
     if not options:
         return own, no_schedule(own.model, seed, workers, time_limit)
     om, best = min(options, key=lambda o: o[1].makespan or math.inf)
-    assert best.makespan is not None
-    return om, replace(
-        best,
-        status=SolveStatus.OPTIMAL if proven >= best.makespan - 1e-9 else SolveStatus.FEASIBLE,
-        lower_bound=proven,
-        gap=(best.makespan - proven) / best.makespan if best.makespan else 0.0,
+    return om, _proven(best, proven)
+
+
+def _proven(s: Schedule, bound: float) -> Schedule:
+    """A schedule with ``bound`` as its proven bound: optimal when it reaches the
+    makespan, with the gap."""
+    assert s.makespan is not None
+    return replace(
+        s,
+        status=SolveStatus.OPTIMAL if bound >= s.makespan - 1e-9 else SolveStatus.FEASIBLE,
+        lower_bound=bound,
+        gap=(s.makespan - bound) / s.makespan if s.makespan else 0.0,
     )
 
 
