@@ -7,14 +7,12 @@ from __future__ import annotations
 
 import itertools
 import math
-from pathlib import Path
 
 import pytest
 
-from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
-from asp.task import load_task
 from cpsat import SolveStatus, solve, validate
+from tests.shipped import ROOT, SCENE, load
 from tmp.operations import (
     MATING_TOLERANCE_DEG,
     build_operations,
@@ -23,16 +21,7 @@ from tmp.operations import (
     robot_load_bound,
 )
 from tmp.plans import rank, schedule_by_order
-from tmp.scene import load_scene
 from tmp.sequence import approach_in, plan_order
-
-ROOT = Path(__file__).resolve().parents[2]
-SCENE = load_scene()
-
-
-def _load(name: str):
-    task = load_task(ROOT / "tasks" / f"{name}.yaml")
-    return task, derive_designs(task).designs[0]
 
 
 def _angle(a, b) -> float:
@@ -50,17 +39,17 @@ def _movable(requirements: list[tuple]) -> bool:
 
 
 def test_flats_are_the_components_that_share_a_slot() -> None:
-    _task, design = _load("tiny/flat")
+    _task, design = load("tiny/flat")
     assert flat_units(design) == {"A": "A", "B": "A"}
     for name in ("table", "shelf", "chair"):
-        assert flat_units(_load(name)[1]) == {}
+        assert flat_units(load(name)[1]) == {}
 
 
 def test_approach_rules_match_the_directions() -> None:
     """For every recipe of the tiny flat, every element and every set of its neighbours
     in place, the mating rules let it move exactly when one direction suits every
     assembly it makes, computed here from the assemblies' own insertion directions."""
-    task, design = _load("tiny/flat")
+    task, design = load("tiny/flat")
     for recipe in enumerate_recipes(task, design, limit=0).recipes:
         om = build_operations(task, design, SCENE, recipe)
         reqs: dict[str, list[tuple[str, tuple]]] = {}
@@ -82,7 +71,7 @@ def test_a_flat_is_joined_at_its_spot_then_moves_once() -> None:
     """A holds both straight brackets; B slides into them along their axis at the
     spot. The schedule keeps the validator, the flat moves once, after every assembly
     inside it and before every assembly it makes in the object."""
-    task, design = _load("tiny/flat")
+    task, design = load("tiny/flat")
     recipe = build_recipe(
         design, {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "A", "E2": "A"}
     )
@@ -109,7 +98,7 @@ def test_a_flat_is_joined_at_its_spot_then_moves_once() -> None:
 def test_a_flat_that_cannot_be_joined_is_cut() -> None:
     """With the straight brackets on posts nothing joins A to B: the recipe is cut, and
     no order is found; with the hosts free, the cuts are CP-SAT constraints too."""
-    task, design = _load("tiny/flat")
+    task, design = load("tiny/flat")
     recipe = build_recipe(
         design, {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "D_n", "E2": "D_s"}
     )
@@ -129,7 +118,7 @@ def test_a_flat_that_cannot_be_joined_is_cut() -> None:
 @pytest.mark.parametrize("index", [0, 5, 11])
 def test_the_human_side_bound_is_sound_with_flats(index: int) -> None:
     """The bound never exceeds the optimum CP-SAT proves, one anchor fixed."""
-    task, design = _load("tiny/flat")
+    task, design = load("tiny/flat")
     recipes = [
         r
         for r in enumerate_recipes(task, design, limit=0).recipes
@@ -148,7 +137,7 @@ def test_the_human_side_bound_is_sound_with_flats(index: int) -> None:
 def test_the_console_has_a_plan() -> None:
     """The console's recipe is chosen inside CP-SAT in seconds; its plan keeps the
     validator and places each flat with one move."""
-    task, design = _load("console")
+    task, design = load("console")
     ranking = rank(task, design, SCENE, top=1, time_limit=10)
     assert ranking.method == "choose" and len(ranking.plans) == 1, ranking.reason
     plan = ranking.plans[0]
@@ -163,7 +152,7 @@ def test_the_console_has_a_plan() -> None:
 def test_schedule_by_order() -> None:
     """One recipe scheduled from clingo's order: a valid schedule with a sound bound;
     a recipe without an order gives None."""
-    task, design = _load("tiny/flat")
+    task, design = load("tiny/flat")
     hosts = {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "A", "E2": "A"}
     om, s = schedule_by_order(task, design, SCENE, build_recipe(design, hosts), time_limit=4)
     assert s.status.has_solution and not validate(om.model, s)
@@ -178,7 +167,7 @@ def test_schedule_a_console_recipe_from_the_cli(capsys: pytest.CaptureFixture[st
     and an id says so at once (exit 2)."""
     from tmp.cli import main
 
-    task, design = _load("console")
+    task, design = load("console")
     base = build_operations(task, design, SCENE)
     order = plan_order(task, design, base, timeout=30, conflicts=15_000)
     hosts = ",".join(f"{b}={h}" for b, h in order.hosts)

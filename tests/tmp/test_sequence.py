@@ -12,13 +12,11 @@ from pathlib import Path
 
 import pytest
 
-from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
-from asp.task import load_task
 from cpsat import solve, validate
+from tests.shipped import SCENE, load
 from tmp.operations import MatingRule, build_operations
 from tmp.plans import rank
-from tmp.scene import load_scene
 from tmp.sequence import (
     COST_UNITS_PER_SECOND,
     approach_in,
@@ -30,14 +28,6 @@ from tmp.sequence import (
     is_order,
     plan_order,
 )
-
-ROOT = Path(__file__).resolve().parents[2]
-SCENE = load_scene()
-
-
-def _load(name: str):
-    task = load_task(ROOT / "tasks" / f"{name}.yaml")
-    return task, derive_designs(task).designs[0]
 
 
 def _ordered(task, design, recipe, order):
@@ -97,7 +87,7 @@ def test_orders_agree_with_brute_force(name: str) -> None:
     """For every table recipe, 30 random shelf recipes and every recipe of the tiny
     flat (approach choices, a flat, host cuts), clingo finds an order exactly when the
     brute force does, and the order it gives keeps every rule."""
-    task, design = _load(name)
+    task, design = load(name)
     recipes = list(enumerate_recipes(task, design, limit=0).recipes)
     rng = random.Random(7)
     found = 0
@@ -125,7 +115,7 @@ def test_orders_agree_with_brute_force(name: str) -> None:
 def test_cheapest_hosts() -> None:
     """With the hosts free, the table's order has the least cost over every recipe
     and anchor (every table recipe has an order), and the cost is its hosts' own."""
-    task, design = _load("table")
+    task, design = load("table")
     om = build_operations(task, design, SCENE)
     costs = {(c.bracket, c.host): c for c in host_costs(om)}
     order = plan_order(task, design, om)
@@ -146,7 +136,7 @@ def test_cheapest_hosts() -> None:
 
 def test_costs_are_the_human_work() -> None:
     """A schedule's human work is its hosts' cost plus a hold per moved element."""
-    task, design = _load("table")
+    task, design = load("table")
     om = build_operations(task, design, SCENE)
     order = plan_order(task, design, om)
     recipe = build_recipe(design, dict(order.hosts))
@@ -174,7 +164,7 @@ def test_ordered_schedule_and_hint() -> None:
     """The schedule in the order found places the elements in that order, is a schedule
     of the recipe's own model, and with the choices filled in, of the model with the
     hosts free."""
-    task, design = _load("table")
+    task, design = load("table")
     base = build_operations(task, design, SCENE)
     order = plan_order(task, design, base)
     recipe = build_recipe(design, dict(order.hosts))
@@ -195,7 +185,7 @@ def test_greedy_and_better_orders(name: str) -> None:
     """The greedy schedule of an order is valid, and hill climbing over the recipe's
     orders keeps valid orders and never makes it longer (the console without its
     layout, so without mating rules: the size of the problem with an order)."""
-    task, design = _load(name)
+    task, design = load(name)
     if name == "console":
         task = replace(task, layout=None)
     order = plan_order(task, design, build_operations(task, design, SCENE), timeout=2)
@@ -216,7 +206,7 @@ def test_greedy_and_better_orders(name: str) -> None:
 def test_console_orders_with_flats() -> None:
     """The console's levels are flats of three panels; with them a recipe has a
     placement order, and the order clingo gives is one for that recipe's own model."""
-    task, design = _load("console")
+    task, design = load("console")
     base = build_operations(task, design, SCENE)
     flats = defaultdict(set)
     for c, u in base.units:
@@ -236,7 +226,7 @@ def test_console_orders_with_flats() -> None:
 def test_rank_console_says_why_at_once(tmp_path: Path) -> None:
     """With the straight brackets kept off the panels (a user rule), the console's flats
     cannot be joined, so no recipe has a placement order, which clingo says at once."""
-    task, design = _load("console")
+    task, design = load("console")
     rule = tmp_path / "off_panels.lp"
     rule.write_text(
         ':- host(X,I), bracket(X,"S180"), not component(I,"dowel_6in").\n'
@@ -248,7 +238,7 @@ def test_rank_console_says_why_at_once(tmp_path: Path) -> None:
 
 
 def test_rank_choose_on_the_table() -> None:
-    task, design = _load("table")
+    task, design = load("table")
     ranking = rank(task, design, SCENE, top=2, time_limit=2, method="choose")
     assert len(ranking.plans) == 2 and ranking.plans[0].strategy != ranking.plans[1].strategy
     for plan in ranking.plans:
@@ -261,7 +251,7 @@ def test_rank_choose_on_the_table() -> None:
 def test_a_conflict_budget_makes_the_order_reproducible() -> None:
     """The console's cheapest order is not proven within a small budget; stopped by
     clingo's conflicts rather than the clock, the order found is the same each time."""
-    task, design = _load("console")
+    task, design = load("console")
     base = build_operations(task, design, SCENE)
     first = plan_order(task, design, base, timeout=60, conflicts=15_000)
     again = plan_order(task, design, base, timeout=60, conflicts=15_000)
