@@ -14,11 +14,14 @@ seconds on the 2-core development machine (one unit took 2.5 to 4.3 s there).
 Interleaving is worth it even on one worker: it proves ft10 optimal in about 9 s,
 which a plain single-worker search does not do in 15 s.
 
-The same model, seed and number of workers give the same schedule. With several
-workers, CP-SAT's interleaved search overruns the deterministic budget (about four
-times with two workers, eight times with four), so the run takes several times
-``time_limit``; one worker is the reproducible choice, and ``deterministic=False``
-the one for using every core within a wall-clock limit.
+The same model, seed and number of workers give the same schedule. The number of
+workers is part of the search: interleaved, CP-SAT builds its whole portfolio whatever
+the count and runs ``workers`` of its tasks per batch, so each count is another
+reproducible search. More workers than cores can pay off: on the 2-core machine the
+shelf's hardest recipe is proven optimal at ``time_limit=150`` with four workers (in
+41 s), not with one (docs/scheduler.md). The budget is kept to about a batch's work.
+One worker is the default, the count the rate above is calibrated for, and
+``deterministic=False`` the choice for every core within a wall-clock limit.
 
 ``max_time_in_seconds`` is always set as well: as a wall-clock backstop of
 ``WALL_CLOCK_FACTOR * workers * time_limit + WALL_CLOCK_SLACK`` seconds for

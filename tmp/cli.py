@@ -19,6 +19,11 @@ from tmp.io import dumps_json
 from tmp.progress import Progress
 
 EXIT_OK, EXIT_UNSOLVED, EXIT_INPUT = 0, 1, 2
+WORKERS_HELP = (
+    "CP-SAT workers (default 1): the portfolio's searches run N at a time; a run stays "
+    "reproducible for one N, but N changes the result (docs/scheduler.md)"
+)
+
 NONDET_HELP = (
     "CP-SAT's parallel portfolio with a wall-clock limit: proves more, faster, with "
     "--workers 2 or more, but runs are not reproducible"
@@ -118,7 +123,7 @@ def _parser() -> _Parser:
         metavar="S",
         help="deterministic seconds (default 10)",
     )
-    s.add_argument("--workers", type=_positive, default=1, metavar="N")
+    s.add_argument("--workers", type=_positive, default=1, metavar="N", help=WORKERS_HELP)
     s.add_argument("--seed", type=_nonnegative, default=0, metavar="N")
     s.add_argument("--nondeterministic", action="store_true", help=NONDET_HELP)
     s.add_argument("--json", action="store_true")
@@ -145,7 +150,7 @@ def _parser() -> _Parser:
         metavar="S",
         help="per schedule, deterministic seconds",
     )
-    v.add_argument("--workers", type=_positive, default=1, metavar="N")
+    v.add_argument("--workers", type=_positive, default=1, metavar="N", help=WORKERS_HELP)
     v.add_argument("--seed", type=_nonnegative, default=0, metavar="N")
     v.add_argument("--nondeterministic", action="store_true", help=NONDET_HELP)
     v.add_argument(

@@ -50,7 +50,9 @@ from tmp.scene import Scene
 from tmp.sequence import (
     COST_UNITS_PER_SECOND,
     best_order,
+    greedy_for,
     hint_for,
+    in_order,
     plan_order,
     why_no_order,
 )
@@ -83,6 +85,12 @@ GREEDY_PER_SECOND = 30
 second of the greedy share, a count so that runs are reproducible: about a third of
 that share on the console (a greedy schedule of its 500 operations takes about 10 ms);
 the share's wall clock is a cap behind it."""
+
+SWEEP_TRIES = 8
+"""int: Greedy schedules with random priorities per anchor when a recipe's anchors are
+swept (besides one with the default priorities): the anchor clingo finds cheapest is
+often not the one that schedules best (on the console's plan, 1410.0 s against
+1416.0 s)."""
 
 CHECK_SHARE = 0.05
 """float: The share of a plan's wall-clock cap kept for reading and validating schedules."""
@@ -427,7 +435,7 @@ def _rank_enumerated(
         full[r.id] = build_operations(task, design, scene, r)
         done.append(_Done(r, sid, recipe_bound(full[r.id])))
     say(f"{task.name}: {len(recipes)} recipes bounded; best-first branch and bound")
-    done.sort(key=lambda d: (d.bound, d.strategy, d.recipe.id))
+    done = _breadth_first(done)
     best: dict[str, tuple[float, str]] = {}  # strategy -> (makespan, recipe id)
     if sample:
         rng = random.Random(seed)
@@ -538,6 +546,23 @@ def _rank_enumerated(
         unscheduled=sum(1 for d in done if d.why == "limit"),
         mirrors=sum(1 for d in done if d.mirror_of),
     )
+
+
+def _breadth_first(done: list[_Done]) -> list[_Done]:
+    """The recipes from the lowest bound up; among equal bounds, one member of each
+    strategy before a second of any.
+
+    A strategy whose first member misses its bound would otherwise have every other
+    member of that bound scheduled before the next strategy gets a turn, although a
+    schedule of that strategy at the bound would prune them all.
+    """
+    turn: dict[tuple[float, str], int] = {}
+    keyed = []
+    for d in sorted(done, key=lambda d: (d.bound, d.strategy, d.recipe.id)):
+        k = turn.get((d.bound, d.strategy), 0)
+        turn[(d.bound, d.strategy)] = k + 1
+        keyed.append(((d.bound, k, d.strategy, d.recipe.id), d))
+    return [d for _key, d in sorted(keyed, key=lambda kd: kd[0])]
 
 
 def _rank_chosen(
@@ -724,8 +749,10 @@ def _recipe_schedules(
     (``own_share``). Returns the order, the schedules found with their models, each
     checked by the validator, and the best bound proven for the recipe (its own
     model's, or the recipe bound)."""
-    anchored = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
     greedy_until = clock + (ORDER_SHARE + SCHEDULE_SHARE * 2 / 3) * time_limit
+    anchored, order = _best_anchor(
+        task, design, scene, recipe, order, time_limit, seed, greedy_until
+    )
     tries = round(GREEDY_PER_SECOND * SCHEDULE_SHARE * 2 / 3 * time_limit)
     placed, ordered, start = best_order(anchored, order.order, tries, seed, greedy_until)
     ordered = _with_bound(ordered)
@@ -761,6 +788,52 @@ def _recipe_schedules(
     for om, s in found:
         _check(om, s)
     return placed, found, bound
+
+
+def _best_anchor(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipe: Recipe,
+    order: Order,
+    time_limit: float,
+    seed: int,
+    deadline: float,
+) -> tuple[OperationsModel, Order]:
+    """The recipe's anchor and placement order that schedule best greedily, with the
+    anchored model: clingo's cheapest order for each anchor (``order`` for its own), one
+    greedy schedule with the default priorities and SWEEP_TRIES with random ones
+    (:func:`tmp.sequence.greedy_for`). clingo's cost is the human's work, which ties
+    for many anchors (every bare dowel of the console) and says nothing of how well the
+    robot's moves and the human's work interleave; a schedule does. Each anchor's
+    order search gets an equal part of the order budget (conflicts, reproducible);
+    the sweep stops at ``deadline`` on the clock, keeping what it has.
+    """
+    flats = flat_units(design)
+    anchors = [e.id for e in recipe.elements if e.id not in flats]
+    conflicts = max(1, _conflicts(time_limit) // max(1, len(anchors)))
+    best: tuple[float, OperationsModel, Order] | None = None
+    for a in sorted(anchors, key=lambda a: (a != order.anchor, a)):
+        if best is not None and time.perf_counter() > deadline:
+            break
+        om = build_operations(task, design, scene, recipe, anchors=(a,))
+        if a != order.anchor:
+            share = ORDER_SHARE * time_limit / len(anchors)
+            found = plan_order(task, design, om, timeout=share, conflicts=conflicts)
+            if found.status in ("none", "unknown"):
+                continue
+        else:
+            found = order
+        model = in_order(om, found.order)
+        rng = random.Random(seed)
+        tries = [greedy_for(model, found.order)]
+        tries += [greedy_for(model, found.order, rng) for _ in range(SWEEP_TRIES)]
+        makespans = [s.makespan for s in tries if s is not None and s.makespan is not None]
+        if makespans and (best is None or min(makespans) < best[0]):
+            best = (min(makespans), om, found)
+    if best is None:
+        return build_operations(task, design, scene, recipe, anchors=(order.anchor,)), order
+    return best[1], best[2]
 
 
 def schedule_by_order(

@@ -16,7 +16,7 @@ from asp.recipes import build_recipe, enumerate_recipes
 from cpsat import solve, validate
 from tests.shipped import SCENE, load
 from tmp.operations import MatingRule, build_operations
-from tmp.plans import rank
+from tmp.plans import SWEEP_TRIES, _best_anchor, _breadth_first, _conflicts, _Done, rank
 from tmp.sequence import (
     COST_UNITS_PER_SECOND,
     approach_in,
@@ -256,3 +256,52 @@ def test_a_conflict_budget_makes_the_order_reproducible() -> None:
     first = plan_order(task, design, base, timeout=60, conflicts=15_000)
     again = plan_order(task, design, base, timeout=60, conflicts=15_000)
     assert first.status == "found" and first == again
+
+
+@pytest.mark.parametrize("name", ["shelf", "tiny/flat"])
+def test_the_anchor_sweep_keeps_the_best_greedy_anchor(name: str) -> None:
+    """The sweep's anchor and order are an order of its anchored model, and no anchor's
+    clingo order schedules better greedily (each anchor redone here with the sweep's
+    budgets: clingo's conflicts, the default priorities and SWEEP_TRIES random ones)."""
+    task, design = load(name)
+    order = plan_order(task, design, build_operations(task, design, SCENE), timeout=10)
+    recipe = build_recipe(design, dict(order.hosts))
+    om, found = _best_anchor(task, design, SCENE, recipe, order, 10.0, 0, math.inf)
+    assert om.options("anchor") == (found.anchor,) and is_order(om, found.order)
+    anchors = build_operations(task, design, SCENE, recipe).options("anchor")
+    conflicts = max(1, _conflicts(10.0) // len(anchors))
+
+    def best_greedy(anchor: str) -> float:
+        anchored = build_operations(task, design, SCENE, recipe, anchors=(anchor,))
+        o = order
+        if anchor != order.anchor:
+            o = plan_order(task, design, anchored, timeout=10, conflicts=conflicts)
+            if o.status not in ("optimal", "found"):
+                return math.inf
+        model = in_order(anchored, o.order)
+        rng = random.Random(0)
+        runs = [greedy_for(model, o.order)]
+        runs += [greedy_for(model, o.order, rng) for _ in range(SWEEP_TRIES)]
+        return min((s.makespan for s in runs if s is not None), default=math.inf)
+
+    makespans = {a: best_greedy(a) for a in anchors}
+    assert len(makespans) > 1 and math.isfinite(makespans[found.anchor])
+    assert makespans[found.anchor] == min(makespans.values())
+
+
+def test_equal_bounds_take_one_member_of_each_strategy_first() -> None:
+    """Among recipes of one bound, every strategy gets a turn before any gets a second:
+    a strategy whose first member misses the bound cannot hold the others back."""
+    task, design = load("table")
+    recipes = enumerate_recipes(task, design, limit=0).recipes
+    done = [_Done(r, "A" if k < 3 else "B", 479.0) for k, r in enumerate(recipes[:5])]
+    done.append(_Done(recipes[5], "C", 476.0))
+    order = [(d.strategy, d.bound) for d in _breadth_first(done)]
+    assert order == [
+        ("C", 476.0),
+        ("A", 479.0),
+        ("B", 479.0),
+        ("A", 479.0),
+        ("B", 479.0),
+        ("A", 479.0),
+    ]
