@@ -20,8 +20,9 @@ from tmp.progress import Progress
 
 EXIT_OK, EXIT_UNSOLVED, EXIT_INPUT = 0, 1, 2
 WORKERS_HELP = (
-    "CP-SAT workers (default 1): the portfolio's searches run N at a time; a run stays "
-    "reproducible for one N, but N changes the result (docs/scheduler.md)"
+    "CP-SAT workers (default 1): the portfolio's searches run N at a time; without "
+    "--nondeterministic a run is reproducible for one N, but N changes the result "
+    "(docs/scheduler.md)"
 )
 
 NONDET_HELP = (

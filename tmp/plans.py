@@ -8,7 +8,8 @@ Two ways, chosen by the number of recipes (``docs/outputs.md``):
   member (members of one strategy can differ: in mating, later in motion);
 - **choose** (many recipes, the console): per plan, clingo first finds the hosts, the
   anchor and the order of placing the elements under the mating rules
-  (``tmp.sequence``; none: no plan, and why); CP-SAT schedules that recipe in that
+  (``tmp.sequence``; none: no plan, and why); the recipe's anchors are swept (clingo's
+  order for each, scored by greedy schedules), CP-SAT schedules the recipe in the best
   order, then solves the model with the hosts as choices, hinted with that schedule,
   for a better plan and a bound over every recipe. Hosts that no recipe under the rules
   allows are removed first (the unary rules become domains); a recipe of the whole
@@ -87,10 +88,11 @@ that share on the console (a greedy schedule of its 500 operations takes about 1
 the share's wall clock is a cap behind it."""
 
 SWEEP_TRIES = 8
-"""int: Greedy schedules with random priorities per anchor when a recipe's anchors are
-swept (besides one with the default priorities): the anchor clingo finds cheapest is
-often not the one that schedules best (on the console's plan, 1410.0 s against
-1416.0 s)."""
+"""int: At most this many greedy schedules with random priorities per anchor when a
+recipe's anchors are swept, besides one with the default priorities; the sweep takes
+at most half of the greedy share's count, the rest goes to the hill climb from the
+anchor it keeps. The anchor clingo finds cheapest is often not the one that schedules
+best."""
 
 CHECK_SHARE = 0.05
 """float: The share of a plan's wall-clock cap kept for reading and validating schedules."""
@@ -595,7 +597,8 @@ def _rank_chosen(
         assert order.cost is not None
         say(
             f"{task.name}: placement order ({order.status}, the hosts' human work "
-            f"{order.cost / COST_UNITS_PER_SECOND:.1f} s), anchor {order.anchor}"
+            f"{order.cost / COST_UNITS_PER_SECOND:.1f} s), anchor {order.anchor}; "
+            "sweeping the recipe's anchors"
         )
         recipe = build_recipe(design, dict(order.hosts))
         placed, schedules, _bound = _recipe_schedules(
@@ -743,18 +746,21 @@ def _recipe_schedules(
     deterministic: bool,
 ) -> tuple[tuple[str, ...], list[tuple[OperationsModel, Schedule]], float]:
     """A recipe scheduled from a placement order, from ``clock`` + ORDER_SHARE of
-    ``time_limit``: greedy schemes over orders and priorities and CP-SAT in the best
-    order (SCHEDULE_SHARE), then CP-SAT on the recipe's own model ``own`` (with its
+    ``time_limit``: the anchor sweep (:func:`_best_anchor`), greedy schemes over orders
+    and priorities from the anchor it keeps, and CP-SAT in the best order
+    (SCHEDULE_SHARE), then CP-SAT on the recipe's own model ``own`` (with its
     bound, :func:`_with_bound`), the anchor and the order free, hinted with the best
     (``own_share``). Returns the order, the schedules found with their models, each
     checked by the validator, and the best bound proven for the recipe (its own
     model's, or the recipe bound)."""
     greedy_until = clock + (ORDER_SHARE + SCHEDULE_SHARE * 2 / 3) * time_limit
-    anchored, order = _best_anchor(
-        task, design, scene, recipe, order, time_limit, seed, greedy_until
-    )
     tries = round(GREEDY_PER_SECOND * SCHEDULE_SHARE * 2 / 3 * time_limit)
-    placed, ordered, start = best_order(anchored, order.order, tries, seed, greedy_until)
+    anchored, order, swept, spent = _best_anchor(
+        task, design, scene, recipe, order, time_limit, tries // 2, seed, greedy_until
+    )
+    placed, ordered, start = best_order(
+        anchored, order.order, max(0, tries - spent), seed, greedy_until, swept
+    )
     ordered = _with_bound(ordered)
     third = SCHEDULE_SHARE * time_limit / 3
     fixed = solve(
@@ -797,43 +803,54 @@ def _best_anchor(
     recipe: Recipe,
     order: Order,
     time_limit: float,
+    tries: int,
     seed: int,
     deadline: float,
-) -> tuple[OperationsModel, Order]:
-    """The recipe's anchor and placement order that schedule best greedily, with the
-    anchored model: clingo's cheapest order for each anchor (``order`` for its own), one
-    greedy schedule with the default priorities and SWEEP_TRIES with random ones
-    (:func:`tmp.sequence.greedy_for`). clingo's cost is the human's work, which ties
-    for many anchors (every bare dowel of the console) and says nothing of how well the
-    robot's moves and the human's work interleave; a schedule does. Each anchor's
-    order search gets an equal part of the order budget (conflicts, reproducible);
-    the sweep stops at ``deadline`` on the clock, keeping what it has.
+) -> tuple[OperationsModel, Order, Schedule | None, int]:
+    """The recipe's anchor and placement order that schedule best greedily: clingo's
+    cheapest order for each anchor (``order`` for its own), one greedy schedule with the
+    default priorities and up to SWEEP_TRIES with random ones
+    (:func:`tmp.sequence.greedy_for`), at most ``tries`` greedy schedules in all.
+
+    clingo's cost is the human's work, which ties for many anchors (every bare dowel of
+    the console) and says nothing of how well the robot's moves and the human's work
+    interleave; a schedule does. Each anchor's order search has an equal part of one
+    order search's conflict budget (reproducible; one order share of the clock as a
+    backstop). Once one anchor has a schedule, the sweep stops at ``deadline`` on the
+    clock, keeping what it has. Returns the anchored model, its order, its best greedy
+    schedule (None if none) and the greedy schedules spent.
     """
     flats = flat_units(design)
-    anchors = [e.id for e in recipe.elements if e.id not in flats]
-    conflicts = max(1, _conflicts(time_limit) // max(1, len(anchors)))
-    best: tuple[float, OperationsModel, Order] | None = None
-    for a in sorted(anchors, key=lambda a: (a != order.anchor, a)):
+    anchors = sorted(
+        (e.id for e in recipe.elements if e.id not in flats), key=lambda a: (a != order.anchor, a)
+    )
+    conflicts = max(1, _conflicts(time_limit) // len(anchors))
+    each = max(0, min(SWEEP_TRIES, tries // len(anchors) - 1))
+    best: tuple[float, OperationsModel, Order, Schedule] | None = None
+    spent = 0
+    for a in anchors:
         if best is not None and time.perf_counter() > deadline:
             break
         om = build_operations(task, design, scene, recipe, anchors=(a,))
+        found = order
         if a != order.anchor:
-            share = ORDER_SHARE * time_limit / len(anchors)
-            found = plan_order(task, design, om, timeout=share, conflicts=conflicts)
+            found = plan_order(
+                task, design, om, timeout=ORDER_SHARE * time_limit, conflicts=conflicts
+            )
             if found.status in ("none", "unknown"):
                 continue
-        else:
-            found = order
         model = in_order(om, found.order)
         rng = random.Random(seed)
-        tries = [greedy_for(model, found.order)]
-        tries += [greedy_for(model, found.order, rng) for _ in range(SWEEP_TRIES)]
-        makespans = [s.makespan for s in tries if s is not None and s.makespan is not None]
-        if makespans and (best is None or min(makespans) < best[0]):
-            best = (min(makespans), om, found)
+        runs = [greedy_for(model, found.order)]
+        runs += [greedy_for(model, found.order, rng) for _ in range(each)]
+        spent += len(runs)
+        for s in runs:
+            if s is not None and s.makespan is not None and (best is None or s.makespan < best[0]):
+                best = (s.makespan, om, found, s)
     if best is None:
-        return build_operations(task, design, scene, recipe, anchors=(order.anchor,)), order
-    return best[1], best[2]
+        om = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
+        return om, order, None, spent
+    return best[1], best[2], best[3], spent
 
 
 def schedule_by_order(
@@ -852,8 +869,8 @@ def schedule_by_order(
     the recipe's operations model when the caller has built it already.
 
     clingo finds the recipe's cheapest anchor and placement order; the recipe is
-    scheduled from it (:func:`_recipe_schedules`: greedy schemes and CP-SAT in that
-    order, then the recipe's model with the anchor and the order free, hinted), the
+    scheduled from it (:func:`_recipe_schedules`: the anchor sweep, greedy schemes and
+    CP-SAT in the best order, then the recipe's model with the anchor and the order free, hinted), the
     last search getting what the choose method gives the whole model. ``time_limit``
     is also a wall-clock cap. Returns the model and the best schedule, its bound the
     better of CP-SAT's and the recipe bound, or None when no placement order was found.

@@ -198,7 +198,12 @@ def approach_in(om: OperationsModel, element: str, placed: set[str]) -> str | No
 
 
 def best_order(
-    om: OperationsModel, order: Sequence[str], tries: int, seed: int, deadline: float
+    om: OperationsModel,
+    order: Sequence[str],
+    tries: int,
+    seed: int,
+    deadline: float,
+    start: Schedule | None = None,
 ) -> tuple[tuple[str, ...], OperationsModel, Schedule | None]:
     """A better order for a recipe (``om``, its anchor ``order[0]``) by hill climbing.
 
@@ -206,13 +211,15 @@ def best_order(
     the order and schedules it greedily with random priorities (:func:`greedy_for`
     with ``rng``); a valid order or schedule that is no longer replaces the current
     one. ``tries`` steps are scheduled, with ``random.Random(seed)``, or fewer when
-    ``time.perf_counter()`` passes ``deadline``. Returns the order, its model and its
-    best greedy schedule (None when the greedy scheme gets stuck).
+    ``time.perf_counter()`` passes ``deadline``. The climb starts from ``start``, a
+    schedule of ``order`` already in hand, else from the greedy schedule with the
+    default priorities. Returns the order, its model and its best greedy schedule (None
+    when the greedy scheme gets stuck).
     """
     rng = random.Random(seed)
     best = tuple(order)
     best_om = in_order(om, best)
-    best_s = greedy_for(best_om, best)
+    best_s = start if start is not None else greedy_for(best_om, best)
     done = 0
     while done < tries and best_s is not None and time.perf_counter() < deadline:
         if rng.random() < 0.5:

@@ -266,8 +266,11 @@ def test_the_anchor_sweep_keeps_the_best_greedy_anchor(name: str) -> None:
     task, design = load(name)
     order = plan_order(task, design, build_operations(task, design, SCENE), timeout=10)
     recipe = build_recipe(design, dict(order.hosts))
-    om, found = _best_anchor(task, design, SCENE, recipe, order, 10.0, 0, math.inf)
+    om, found, swept, spent = _best_anchor(
+        task, design, SCENE, recipe, order, 10.0, 1000, 0, math.inf
+    )
     assert om.options("anchor") == (found.anchor,) and is_order(om, found.order)
+    assert swept is not None and not validate(in_order(om, found.order).model, swept)
     anchors = build_operations(task, design, SCENE, recipe).options("anchor")
     conflicts = max(1, _conflicts(10.0) // len(anchors))
 
@@ -286,7 +289,8 @@ def test_the_anchor_sweep_keeps_the_best_greedy_anchor(name: str) -> None:
 
     makespans = {a: best_greedy(a) for a in anchors}
     assert len(makespans) > 1 and math.isfinite(makespans[found.anchor])
-    assert makespans[found.anchor] == min(makespans.values())
+    assert swept.makespan == makespans[found.anchor] == min(makespans.values())
+    assert spent == (1 + SWEEP_TRIES) * sum(math.isfinite(m) for m in makespans.values())
 
 
 def test_equal_bounds_take_one_member_of_each_strategy_first() -> None:
@@ -295,9 +299,10 @@ def test_equal_bounds_take_one_member_of_each_strategy_first() -> None:
     task, design = load("table")
     recipes = enumerate_recipes(task, design, limit=0).recipes
     done = [_Done(r, "A" if k < 3 else "B", 479.0) for k, r in enumerate(recipes[:5])]
-    done.append(_Done(recipes[5], "C", 476.0))
+    done += [_Done(recipes[5], "C", 476.0), _Done(recipes[6], "C", 476.0)]
     order = [(d.strategy, d.bound) for d in _breadth_first(done)]
     assert order == [
+        ("C", 476.0),
         ("C", 476.0),
         ("A", 479.0),
         ("B", 479.0),
