@@ -650,6 +650,10 @@ def _print_ranking(ranking: Any) -> None:
                 f"bound below what they had to beat, or not scheduled within --max-recipes); "
                 f"{ranking.pruned} recipes pruned by their bounds, {ranking.mirrors} mirror images"
             )
+            print(
+                "  a longer --time-limit, a larger --max-recipes or more --workers (four on "
+                "two cores: docs/scheduler.md) may prove it"
+            )
     if ranking.spread is not None:
         best, worst = ranking.spread
         print(

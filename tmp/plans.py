@@ -527,11 +527,23 @@ def _rank_enumerated(
     scheduled = [d for d in done if d.result is not None and not d.mirror_of]
     makespans = [d.result[1].makespan for d in scheduled if d.result[1].status.has_solution]
     spread = (min(makespans), max(makespans)) if makespans else None
-    reason = (
-        ""
-        if plans
-        else "no recipe has a schedule (every one is infeasible; see coassembly schedule)"
-    )
+    timed_out = [
+        d.recipe.id
+        for d in done
+        if d.result is not None and d.result[1].status is SolveStatus.TIMEOUT and not d.mirror_of
+    ]
+    left = sum(1 for d in done if d.why == "limit")
+    if plans:
+        reason = ""
+    elif timed_out or left:
+        reason = (
+            f"no schedule found: {_count(len(timed_out), 'recipe')} scheduled without a "
+            f"schedule or a proof within --time-limit ({', '.join(timed_out[:3])}"
+            f"{', ...' if len(timed_out) > 3 else ''}), {left} not scheduled within "
+            "--max-recipes; a longer --time-limit or a larger --max-recipes may find one"
+        )
+    else:
+        reason = "no recipe has a schedule (every one is infeasible; see coassembly schedule)"
     return Ranking(
         task.name,
         "enumerate",
@@ -548,6 +560,11 @@ def _rank_enumerated(
         unscheduled=sum(1 for d in done if d.why == "limit"),
         mirrors=sum(1 for d in done if d.mirror_of),
     )
+
+
+def _count(n: int, noun: str) -> str:
+    """``1 recipe``, ``2 recipes``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
 def _breadth_first(done: list[_Done]) -> list[_Done]:

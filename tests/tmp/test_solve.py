@@ -163,3 +163,14 @@ def test_a_recipe_without_placement_order_is_explained_at_once(
     code = main(["schedule", str(ROOT / "tasks" / "chair.yaml"), "-q"])
     out = capsys.readouterr().out
     assert code == 1 and "placement order" in out and "needs (" in out, out
+
+
+def test_a_ranking_cut_short_says_so(capsys: pytest.CaptureFixture[str]) -> None:
+    """With one recipe scheduled (the chair's first, which has no placement order) and
+    no plan, the reason names the limit that stopped the search rather than calling
+    every recipe infeasible: exit 1."""
+    chair = str(ROOT / "tasks" / "chair.yaml")
+    assert main(["solve", chair, "--time-limit", "1", "--max-recipes", "1", "-q"]) == 1
+    out = capsys.readouterr().out
+    assert "no plan: no schedule found" in out and "323 not scheduled within --max-recipes" in out
+    assert "every one is infeasible" not in out
