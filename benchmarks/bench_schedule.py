@@ -1,14 +1,16 @@
 """Scheduling figures for BENCHMARKS.md (the scheduler issue).
 
 Usage: .venv/bin/python benchmarks/bench_schedule.py [--time-limit S] [--skip-table]
-       [--workers N] [--nondeterministic]
+       [--workers N] [--nondeterministic] [--console-time-limit S]
+       [--console-workers N]
 
 1. Every table recipe scheduled on its own, default settings (deterministic, one
    worker, seed 0): status, makespan, bound, wall time, and the totals.
 2. The shelf recipe with every T on the top panel and every S90 on the lower panel.
 3. One recipe per object: the concurrent makespan against the sequential lead time
    (the sum of all durations, the seed's measure); the console's recipe scheduled by
-   ``tmp.plans.schedule_by_order`` in CONSOLE_TIME_LIMIT seconds.
+   ``tmp.plans.schedule_by_order`` in ``--console-time-limit`` seconds (default
+   CONSOLE_TIME_LIMIT), with ``--console-workers`` (default 1).
 """
 
 from __future__ import annotations
@@ -35,7 +37,13 @@ def run(name, recipe, time_limit, workers=1, deterministic=True):
     design = derive_designs(task).designs[0]
     t0 = time.perf_counter()
     res = schedule_recipe(
-        task, design, recipe, load_scene(), time_limit=time_limit, workers=workers, deterministic=deterministic
+        task,
+        design,
+        recipe,
+        load_scene(),
+        time_limit=time_limit,
+        workers=workers,
+        deterministic=deterministic,
     )
     wall = time.perf_counter() - t0
     assert not res.violations, res.violations
@@ -59,6 +67,15 @@ def main() -> None:
     ap.add_argument("--skip-table", action="store_true")
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--nondeterministic", action="store_true", help="CP-SAT's parallel portfolio")
+    ap.add_argument(
+        "--console-time-limit",
+        type=float,
+        default=CONSOLE_TIME_LIMIT,
+        help="seconds for the console's recipe, in all (schedule_by_order)",
+    )
+    ap.add_argument(
+        "--console-workers", type=int, default=1, help="workers for the console's recipe"
+    )
     args = ap.parse_args()
     opts = {"workers": args.workers, "deterministic": not args.nondeterministic}
     table = load_task(ROOT / "tasks" / "table.yaml")
@@ -70,7 +87,10 @@ def main() -> None:
             s = res.schedule
             total += wall
             proven += str(s.status) == "optimal"
-            print(f"table {r.id}: {s.status:8s} makespan {s.makespan:6.1f} bound {s.lower_bound:6.1f} wall {wall:5.1f} s", flush=True)
+            print(
+                f"table {r.id}: {s.status:8s} makespan {s.makespan:6.1f} bound {s.lower_bound:6.1f} wall {wall:5.1f} s",
+                flush=True,
+            )
         print(f"table: 16 recipes, {proven} proven optimal, total wall {total:.1f} s", flush=True)
     shelf = load_task(ROOT / "tasks" / "shelf.yaml")
     sdesign = derive_designs(shelf).designs[0]
@@ -81,22 +101,35 @@ def main() -> None:
     recipe = build_recipe(sdesign, hosts)
     res, wall = run("shelf", recipe, args.time_limit, **opts)
     s = res.schedule
-    print(f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan} bound {s.lower_bound:.1f} wall {wall:.1f} s", flush=True)
+    print(
+        f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan} bound {s.lower_bound:.1f} wall {wall:.1f} s",
+        flush=True,
+    )
     for name in ("table", "shelf", "chair", "console"):
         task = load_task(ROOT / "tasks" / f"{name}.yaml")
         design = derive_designs(task).designs[0]
-        r = panel_hosted(design) if name != "table" else enumerate_recipes(task, design, limit=1).recipes[0]
+        r = (
+            panel_hosted(design)
+            if name != "table"
+            else enumerate_recipes(task, design, limit=1).recipes[0]
+        )
         om = build_operations(task, design, load_scene(), r)
         order = plan_order(task, design, om)
         if order.status == "none":
             # No placement order under the mating rules: no schedule, and clingo says why.
-            print(f"{name}: recipe {r.id}: no placement order: {why_no_order(om, order)[:300]}", flush=True)
+            print(
+                f"{name}: recipe {r.id}: no placement order: {why_no_order(om, order)[:300]}",
+                flush=True,
+            )
             continue
         if name == "console":
             # Too large for the search over its 27 anchors: scheduled from clingo's
-            # order as the choose method does (tmp.plans.schedule_by_order), 60 s.
+            # order as the choose method does (tmp.plans.schedule_by_order),
+            # --console-time-limit seconds in all, with --console-workers.
             t0 = time.perf_counter()
-            result = schedule_by_order(task, design, load_scene(), r, CONSOLE_TIME_LIMIT)
+            result = schedule_by_order(
+                task, design, load_scene(), r, args.console_time_limit, workers=args.console_workers
+            )
             wall = time.perf_counter() - t0
             assert result is not None
             s = result[1]
@@ -111,7 +144,10 @@ def main() -> None:
         res, wall = run(name, r, args.time_limit, **opts)
         s = res.schedule
         if s.makespan is None:
-            print(f"{name}: recipe {r.id}: {s.status}; conflict: {'; '.join(map(str, s.conflict))[:300]}", flush=True)
+            print(
+                f"{name}: recipe {r.id}: {s.status}; conflict: {'; '.join(map(str, s.conflict))[:300]}",
+                flush=True,
+            )
             continue
         print(
             f"{name}: recipe {r.id}: {s.status} makespan {s.makespan:.1f} s (bound {s.lower_bound:.1f}) vs sequential "
