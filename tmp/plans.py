@@ -264,8 +264,7 @@ def schedule_one(
     every anchor: no schedule of this recipe beats it. Without ``explain``, a recipe with
     no schedule is not explained (the ranking does not need to know why).
     """
-    flats = flat_units(design)
-    anchors = [e.id for e in recipe.elements if e.id not in flats]
+    anchors = _anchors(design, recipe)
     models = {
         a: _with_bound(build_operations(task, design, scene, recipe, anchors=(a,))) for a in anchors
     }
@@ -837,20 +836,20 @@ def _best_anchor(
     clock, keeping what it has. Returns the anchored model, its order, its best greedy
     schedule (None if none) and the greedy schedules spent.
     """
-    flats = flat_units(design)
-    anchors = sorted(
-        (e.id for e in recipe.elements if e.id not in flats), key=lambda a: (a != order.anchor, a)
-    )
+    anchors = sorted(_anchors(design, recipe), key=lambda a: (a != order.anchor, a))
     conflicts = max(1, _conflicts(time_limit) // len(anchors))
     each = max(0, min(SWEEP_TRIES, tries // len(anchors) - 1))
     best: tuple[float, OperationsModel, Order, Schedule] | None = None
+    first: OperationsModel | None = None  # clingo's anchor's model, the fallback
     spent = 0
     for a in anchors:
         if best is not None and time.perf_counter() > deadline:
             break
         om = build_operations(task, design, scene, recipe, anchors=(a,))
         found = order
-        if a != order.anchor:
+        if a == order.anchor:
+            first = om
+        else:
             found = plan_order(
                 task, design, om, timeout=ORDER_SHARE * time_limit, conflicts=conflicts
             )
@@ -865,9 +864,16 @@ def _best_anchor(
             if s is not None and s.makespan is not None and (best is None or s.makespan < best[0]):
                 best = (s.makespan, om, found, s)
     if best is None:
-        om = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
+        om = first or build_operations(task, design, scene, recipe, anchors=(order.anchor,))
         return om, order, None, spent
     return best[1], best[2], best[3], spent
+
+
+def _anchors(design: Design, recipe: Recipe) -> list[str]:
+    """The elements of a recipe that may be its anchor: all but the members of flats,
+    which are joined at a spot and placed with their flat."""
+    flats = flat_units(design)
+    return [e.id for e in recipe.elements if e.id not in flats]
 
 
 def schedule_by_order(
