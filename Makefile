@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_strategies.py
 	$(PY) benchmarks/bench_ik.py
 	$(PY) benchmarks/bench_cpsat.py
+	$(PY) benchmarks/bench_workers.py
 	$(PY) benchmarks/bench_schedule.py --time-limit 30
 	$(PY) benchmarks/bench_schedule.py --skip-table --time-limit 150 --workers 4
 	$(PY) benchmarks/bench_ranking.py --objects table --time-limit 30

@@ -19,7 +19,7 @@ workers is part of the search: interleaved, CP-SAT builds its whole portfolio wh
 the count and runs ``workers`` of its tasks per batch, so each count is another
 reproducible search. More workers than cores can pay off: on the 2-core machine the
 shelf's hardest recipe is proven optimal at ``time_limit=150`` with four workers (in
-41 s), not with one (docs/scheduler.md). The budget is kept to about a batch's work.
+36 s), not with one (docs/scheduler.md, benchmarks/bench_workers.py). The budget is kept to about a batch's work.
 One worker is the default, the count the rate above is calibrated for, and
 ``deterministic=False`` the choice for every core within a wall-clock limit.
 

@@ -1,0 +1,57 @@
+"""What the worker count does to one hard model (docs/scheduler.md, BENCHMARKS.md).
+
+Usage: .venv/bin/python benchmarks/bench_workers.py [--time-limit S] [--workers 1,2,4,8]
+
+The shelf recipe with every T on the top panel and every S90 on the lower panel,
+anchored on an upper dowel (its lowest bound), solved by CP-SAT once per worker count,
+deterministic (interleaved search), seed 0: status, makespan, bound, the deterministic
+units spent against the budget, and the wall time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from asp.design import derive_designs
+from asp.recipes import build_recipe
+from asp.task import load_task
+from cpsat import solve, validate
+from cpsat.solve import DETERMINISTIC_UNITS_PER_SECOND
+from tmp.operations import build_operations
+from tmp.plans import _with_bound
+from tmp.scene import load_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--time-limit", type=float, default=150.0)
+    ap.add_argument("--workers", default="1,2,4,8")
+    args = ap.parse_args()
+    task = load_task(ROOT / "tasks" / "shelf.yaml")
+    design = derive_designs(task).designs[0]
+    hosts = {}
+    for b, t in design.brackets:
+        joined = sorted({c.component for c in design.joined(b)})
+        hosts[b] = "P_top" if t == "T" else "P_low" if t == "S90" else joined[0]
+    recipe = build_recipe(design, hosts)
+    om = _with_bound(build_operations(task, design, load_scene(), recipe, anchors=("D_up_1",)))
+    budget = DETERMINISTIC_UNITS_PER_SECOND * args.time_limit
+    for w in (int(x) for x in args.workers.split(",")):
+        t0 = time.perf_counter()
+        s = solve(om.model, time_limit=args.time_limit, workers=w, seed=0, explain=False)
+        wall = time.perf_counter() - t0
+        assert not s.status.has_solution or not validate(om.model, s)
+        print(
+            f"shelf {recipe.id}, anchor D_up_1, time_limit {args.time_limit:g}: workers {w}: "
+            f"{s.status} makespan {s.makespan} bound {s.lower_bound} deterministic "
+            f"{s.deterministic_time:.2f} of {budget:.2f} units; wall {wall:.1f} s",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()
