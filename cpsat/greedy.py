@@ -19,6 +19,9 @@ says if they do not).
 from __future__ import annotations
 
 import heapq
+import math
+import random
+import time
 from collections import defaultdict
 from collections.abc import Callable, Mapping
 
@@ -34,13 +37,120 @@ def greedy_schedule(
     priority: Callable[[str], tuple],
 ) -> Schedule | None:
     """A schedule of ``model`` with these choices and order values, or None if the
-    scheme gets stuck (a span with no room, a max-lag successor that waits for another
-    operation, an after-one-of rule with no candidate).
+    scheme gets stuck (a span with no room, without a present operation to start or
+    end it, or ending before it starts; a max-lag successor that waits for another
+    operation; an after-one-of rule with no candidate).
 
     ``priority`` maps an operation id to a sort key: among the operations whose
     predecessors are placed, the least key goes first.
     """
     return _Greedy(model, dict(choices), dict(orders)).run(priority)
+
+
+GAP_STEPS = 0.8
+"""float: The share of :func:`improve_priorities`' steps that pull work into an idle
+gap of the busiest agent; the others redraw one operation's tie-breaker."""
+
+GAP_REACH = 7
+"""int: A gap-filling step pulls one of the busiest agent's next this many operations
+after the gap."""
+
+Key = tuple[float, float]
+
+
+def improve_priorities(
+    model: SchedulingModel,
+    choices: Mapping[str, str],
+    orders: Mapping[str, bool],
+    start: Schedule,
+    tries: int,
+    seed: int,
+    deadline: float = math.inf,
+) -> Schedule:
+    """A schedule no longer than ``start`` (one of this model with these choices and
+    orders), by local search over the scheme's priorities.
+
+    The serial scheme places an operation as early as it can in the gaps left by those
+    it placed before; an operation that must follow another within a max lag (a hold
+    right after a move) is placed together with it. So the busiest agent idles in gaps
+    that no operation placed later fits exactly: a one-second sliver before every hold
+    when the work that could fill a ten-second move comes in threes. Placing a little
+    of that later work first closes the gap: the pair then starts once that work is
+    done. So a step takes an idle gap of the busiest agent, the operation that ends it
+    (or, for a max-lag follower, the operation it follows), and one of the agent's
+    next GAP_REACH operations, and gives that operation and every predecessor keyed
+    after it a key just ahead; the other steps (1 - GAP_STEPS) redraw one operation's
+    tie-breaker. A trial schedule no longer than the best replaces it, so the search
+    walks plateaus. Keys start as the operations' start times in ``start`` (ties by
+    end), which the scheme reproduces or improves.
+
+    ``tries`` trial schedules with ``random.Random(seed)``, fewer once
+    ``time.perf_counter()`` passes ``deadline``: reproducible unless the clock stops it.
+    """
+    shape = _Greedy(model, dict(choices), dict(orders))
+    leader = {f: op for op, followers in shape.follow.items() for f, _lo, _hi in followers}
+    ids = sorted(shape.ops)
+    first = {o.id: (o.start, o.end) for o in start.operations}
+    keys: dict[str, Key] = {op: first.get(op, (math.inf, math.inf)) for op in ids}
+    best = start
+    current = greedy_schedule(model, choices, orders, keys.__getitem__)
+    if not ids or current is None or current.makespan is None or start.makespan is None:
+        return best
+    rng = random.Random(seed)
+    for _ in range(tries):
+        if time.perf_counter() > deadline:
+            break
+        trial = dict(keys)
+        gaps = _gaps(current)
+        if gaps and rng.random() < GAP_STEPS:
+            after, ops = rng.choice(gaps)
+            root = leader.get(ops[after].id, ops[after].id)
+            pulled = rng.choice(ops[after + 1 : after + 1 + GAP_REACH] or [ops[after]])
+            _pull(trial, shape.preds, pulled.id, (trial[root][0], trial[root][1] - rng.random()))
+        else:
+            op = rng.choice(ids)
+            trial[op] = (trial[op][0], rng.uniform(-1.0, float(len(ids))))
+        s = greedy_schedule(model, choices, orders, trial.__getitem__)
+        if s is not None and s.makespan is not None and s.makespan <= current.makespan:
+            current, keys = s, trial
+            if s.makespan < (best.makespan or math.inf):
+                best = s
+    return best
+
+
+def _gaps(s: Schedule) -> list[tuple[int, list[ScheduledOperation]]]:
+    """The idle gaps of the agent with the most work in ``s``: (index of the operation
+    that ends the gap, that agent's operations by start)."""
+    busy: dict[str, float] = defaultdict(float)
+    for op in s.operations:
+        for a in op.agents:
+            busy[a] += op.end - op.start
+    if not busy:
+        return []
+    agent = max(sorted(busy), key=busy.__getitem__)
+    ops = sorted((op for op in s.operations if agent in op.agents), key=lambda o: o.start)
+    gaps, free = [], 0.0
+    for i, op in enumerate(ops):
+        if op.start > free + 1e-9:
+            gaps.append((i, ops))
+        free = max(free, op.end)
+    return gaps
+
+
+def _pull(
+    keys: dict[str, Key], preds: Mapping[str, list[tuple[str, int]]], op: str, key: Key
+) -> None:
+    """Key ``op`` at ``key`` and every predecessor keyed after it just ahead, so that
+    the scheme has them all placed before whatever is keyed at ``key`` or later."""
+    stack, seen = [op], set()
+    while stack:
+        o = stack.pop()
+        if o in seen:
+            continue
+        seen.add(o)
+        if keys[o] > key:
+            keys[o] = (key[0], key[1] - 1e-3 * len(seen))
+            stack.extend(b for b, _lag in preds[o])
 
 
 class _Greedy:
@@ -122,6 +232,11 @@ class _Greedy:
         needs_one = {op: cands for op, cands, _lag in self.any_of}
         if any(not c for c in needs_one.values()):
             return None
+        if any(
+            not any(o in self.ops for o in ends) or not any(o in self.ops for o in starts)
+            for starts, ends in ((s.start_ops, s.end_ops) for s in self.spans)
+        ):
+            return None  # a present span without a present operation to start or end it
         after: dict[str, set[str]] = defaultdict(set)
         for op_id, preds in self.preds.items():
             for b, _ in preds:
@@ -148,7 +263,10 @@ class _Greedy:
                         heapq.heappush(ready, (priority(nxt), nxt))
         if len(self.done) < len(self.ops):
             return None
-        return self.schedule()
+        schedule = self.schedule()
+        if any(span.end < span.start for span in schedule.spans):
+            return None  # nothing orders a span's end after its start, and the scheme did not
+        return schedule
 
     def release(self, op_id: str) -> int:
         """The earliest start the predecessors and after-one-of rules allow."""

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
 
 from cpsat import (
     AfterOneOf,
@@ -20,7 +22,10 @@ from cpsat import (
     solve,
     validate,
 )
-from cpsat.greedy import greedy_schedule
+from cpsat.bounds import lower_bound_ticks
+from cpsat.greedy import greedy_schedule, improve_priorities
+from cpsat.time import to_seconds
+from tests.cpsat.test_properties import models
 
 AGENTS = (Agent("r", "robot"), Agent("h", "human"))
 
@@ -92,3 +97,57 @@ def test_wall_limit() -> None:
     with pytest.raises(ParameterError, match="wall_limit"):
         solve(model, wall_limit=0)
     assert solve(model, wall_limit=5).status.has_solution
+
+
+def _sliver_model() -> SchedulingModel:
+    """A move the human's work in threes cannot fill: the object work ``a``, then the
+    robot's ten-second move ``m`` and the human's hold ``h`` right after it, then ``b``;
+    four three-second builds at a spot, free to go anywhere."""
+    ops = [
+        Operation("a", "snap", (AgentOption("human", 4.0),), ("object",)),
+        Operation("m", "move", (AgentOption("robot", 10.0),), ("object",)),
+        Operation("h", "hold", (AgentOption("human", 4.0),), ("object",)),
+        Operation("b", "snap", (AgentOption("human", 5.0),), ("object",)),
+    ]
+    ops += [Operation(f"f{i}", "snap", (AgentOption("human", 3.0),), ("spot",)) for i in range(4)]
+    return SchedulingModel(
+        agents=AGENTS,
+        operations=tuple(ops),
+        precedences=(
+            Precedence("a", "m"),
+            Precedence("m", "h", max_lag=0.0),
+            Precedence("h", "b"),
+        ),
+        zones=("object", "spot"),
+    )
+
+
+def test_improve_priorities_closes_the_sliver_before_a_hold() -> None:
+    """The scheme in this order places the move at once, so three builds fill nine of
+    its ten seconds and the human idles one second before the hold: 26 s. Placing the
+    fourth build first delays the move by two seconds and the human never idles: 25 s,
+    the human's load, so optimal."""
+    model = _sliver_model()
+    rank = {op: k for k, op in enumerate(["a", "m", "h", "b", "f0", "f1", "f2", "f3"])}
+    start = greedy_schedule(model, {}, {}, rank.__getitem__)
+    assert start is not None and not validate(model, start)
+    assert start.makespan == 26.0
+    better = improve_priorities(model, {}, {}, start, tries=50, seed=0)
+    assert not validate(model, better)
+    assert better.makespan == 25.0 == to_seconds(lower_bound_ticks(model))
+    assert improve_priorities(model, {}, {}, start, tries=50, seed=0) == better  # reproducible
+    assert improve_priorities(model, {}, {}, start, tries=0, seed=0) is start
+
+
+@given(models(), st.integers(0, 3))
+def test_improve_priorities_is_valid_and_never_longer(model: SchedulingModel, seed: int) -> None:
+    """On generated models (without order literals or forbidden combinations, which the
+    scheme leaves to its caller): the result is the start or a valid schedule no longer."""
+    assume(not model.orders and not model.forbidden)
+    choices = {c.name: c.options[0] for c in model.choices}
+    start = greedy_schedule(model, choices, {}, priority=lambda op: (op,))
+    assume(start is not None and not validate(model, start))
+    assert start is not None and start.makespan is not None
+    better = improve_priorities(model, choices, {}, start, tries=20, seed=seed)
+    assert better.makespan is not None and better.makespan <= start.makespan
+    assert not validate(model, better)
