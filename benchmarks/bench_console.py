@@ -1,7 +1,7 @@
 """The console (issue 7): the 60 s solve against 100 random recipes scheduled on their own.
 
 Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--time-limit 60]
-       [--recipes 100] [--per-recipe 20] [--seed 0] [--no-layout]
+       [--recipes 100] [--per-recipe 30] [--jobs 1] [--seed 0] [--no-layout]
 
 1. ``tmp.plans.rank(task, top=1, time_limit=60)``, the library call behind
    ``coassembly solve TASK --top 1 --time-limit 60`` (one worker, deterministic), timed
@@ -12,7 +12,8 @@ Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--time-lim
    cheapest under random host costs; uniform random hosts almost never have one),
    each scheduled on its own by ``tmp.plans.schedule_by_order`` (clingo's order for
    that recipe, greedy and CP-SAT in it, then the recipe's model with the anchor
-   free, hinted) in ``--per-recipe`` seconds on one worker. Reports the best makespan.
+   free, hinted) in ``--per-recipe`` seconds on one worker, ``--jobs`` recipes at a
+   time (one process each). Reports the best, median and worst makespan.
    ``--time-limit 0`` skips part 1.
 3. ``--uniform`` uniformly random recipes (each bracket on a component it joins, as
    ``--sample`` draws them): how many have a placement order (clingo), and the best
@@ -27,8 +28,10 @@ from __future__ import annotations
 
 import argparse
 import random
+import statistics
 import time
 from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
@@ -97,23 +100,51 @@ def solve_60(task, design, scene, time_limit: float) -> None:
     print(f"  longest precedence chain in the plan {chain:.1f} s; bound >= it: {ok}", flush=True)
 
 
-def random_recipes(task, design, scene, n: int, per_recipe: float, seed: int) -> None:
-    """``n`` random recipes that have a placement order, each scheduled on its own.
+_WORKER: dict = {}
+
+
+def _init_worker(task_name: str, no_layout: bool) -> None:
+    """Load the task once per worker process of ``--jobs``."""
+    task = load_task(ROOT / "tasks" / f"{task_name}.yaml")
+    _WORKER["design"] = derive_designs(task).designs[0]
+    _WORKER["task"] = replace(task, layout=None) if no_layout else task
+    _WORKER["scene"] = load_scene()
+
+
+def _schedule_hosts(hosts: tuple, per_recipe: float, seed: int) -> tuple:
+    """One random recipe scheduled on its own, in a worker: (recipe id, status,
+    makespan, bound), the schedule checked by the validator."""
+    task, design, scene = _WORKER["task"], _WORKER["design"], _WORKER["scene"]
+    recipe = build_recipe(design, dict(hosts))
+    result = schedule_by_order(task, design, scene, recipe, per_recipe, seed=seed)
+    if result is None:
+        return recipe.id, "no order for the recipe alone", None, None
+    own, s = result
+    if s.status.has_solution:
+        assert not validate(own.model, s)
+    return recipe.id, str(s.status), s.makespan, s.lower_bound
+
+
+def random_recipes(args, task, design, scene) -> None:
+    """``--recipes`` random recipes that have a placement order, each scheduled on its
+    own in ``--per-recipe`` seconds, ``--jobs`` at a time (one process each, one
+    worker each).
 
     Uniform random hosts almost never give the console a placement order, so each
     recipe is the cheapest one clingo finds (``asp.sequence.find_order``, the whole
     model's mating rules and flat cuts) under random costs per (bracket, host), drawn
-    with ``random.Random(seed)``; repeats are skipped.
+    with ``random.Random(seed)``; repeats are skipped. The recipes are drawn first, in
+    this process, so ``--jobs`` does not change which.
     """
+    n, per_recipe, seed = args.recipes, args.per_recipe, args.seed
     rng = random.Random(seed)
     base = build_operations(task, design, scene)
     anchors = base.options("anchor")
     counts: Counter[str] = Counter()
-    seen: set[tuple] = set()
-    best = None
+    seen: list[tuple] = []
     t0 = time.perf_counter()
     draws = 0
-    while sum(counts.values()) < n and draws < 10 * n:
+    while len(seen) < n and draws < 10 * n:
         draws += 1
         costs = []
         for b, hs in base.candidates:
@@ -134,29 +165,36 @@ def random_recipes(task, design, scene, n: int, per_recipe: float, seed: int) ->
         if order.status not in ("optimal", "found") or order.hosts in seen:
             counts["repeat or no order"] += order.status in ("none", "unknown")
             continue
-        seen.add(order.hosts)
-        recipe = build_recipe(design, dict(order.hosts))
-        result = schedule_by_order(task, design, scene, recipe, per_recipe, seed=seed)
-        if result is None:
-            counts["no order for the recipe alone"] += 1
-            continue
-        own, s = result
-        counts[str(s.status) if not s.status.has_solution else "scheduled"] += 1
-        if s.status.has_solution:
-            assert not validate(own.model, s)
-            best = s.makespan if best is None else min(best, s.makespan)
-        print(
-            f"recipe {len(seen):3d} {recipe.id}: {s.status}, makespan {s.makespan}, "
-            f"bound {s.lower_bound}; best so far {best}",
-            flush=True,
-        )
+        seen.append(order.hosts)
+    makespans = []
+    with ProcessPoolExecutor(
+        args.jobs, initializer=_init_worker, initargs=(args.task, args.no_layout)
+    ) as pool:
+        jobs = [pool.submit(_schedule_hosts, hosts, per_recipe, seed) for hosts in seen]
+        for k, job in enumerate(jobs, 1):
+            rid, status, makespan, bound = job.result()
+            counts["scheduled" if makespan is not None else status] += 1
+            if makespan is not None:
+                makespans.append(makespan)
+            best = min(makespans, default=None)
+            print(
+                f"recipe {k:3d} {rid}: {status}, makespan {makespan}, bound {bound}; "
+                f"best so far {best}",
+                flush=True,
+            )
     total = time.perf_counter() - t0
+    spread = (
+        f"best makespan {min(makespans):.1f} s, median {statistics.median(makespans):.2f} s, "
+        f"worst {max(makespans):.1f} s"
+        if makespans
+        else "no makespan"
+    )
     print(
         f"{len(seen)} random recipes with a placement order ({draws} draws), each "
         f"scheduled on its own (tmp.plans.schedule_by_order, {per_recipe:g} s each, one "
-        "worker): "
+        f"worker, {args.jobs} at a time): "
         + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
-        + f"; best makespan {'none' if best is None else f'{best:.1f} s'}; total {total:.1f} s",
+        + f"; {spread}; total {total:.1f} s",
         flush=True,
     )
 
@@ -198,6 +236,9 @@ def main() -> None:
     ap.add_argument("--time-limit", type=float, default=60.0)
     ap.add_argument("--recipes", type=int, default=100)
     ap.add_argument("--per-recipe", type=float, default=30.0)
+    ap.add_argument(
+        "--jobs", type=int, default=1, help="random recipes scheduled at a time, one process each"
+    )
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--no-layout", action="store_true", help="what-if: no mating rules")
     ap.add_argument("--uniform", type=int, default=100, help="uniformly random recipes")
@@ -212,7 +253,7 @@ def main() -> None:
     if args.uniform:
         uniform_recipes(task, design, scene, args.uniform, args.per_recipe, args.seed)
     if args.recipes:
-        random_recipes(task, design, scene, args.recipes, args.per_recipe, args.seed)
+        random_recipes(args, task, design, scene)
 
 
 if __name__ == "__main__":

@@ -2,7 +2,7 @@
 
 Usage: .venv/bin/python benchmarks/bench_schedule.py [--time-limit S] [--skip-table]
        [--workers N] [--nondeterministic] [--console-time-limit S]
-       [--console-workers N]
+       [--console-workers N] [--objects table,shelf,chair,console]
 
 1. Every table recipe scheduled on its own, default settings (deterministic, one
    worker, seed 0): status, makespan, bound, wall time, and the totals.
@@ -11,6 +11,8 @@ Usage: .venv/bin/python benchmarks/bench_schedule.py [--time-limit S] [--skip-ta
    (the sum of all durations, the seed's measure); the console's recipe scheduled by
    ``tmp.plans.schedule_by_order`` in ``--console-time-limit`` seconds (default
    CONSOLE_TIME_LIMIT), with ``--console-workers`` (default 1).
+
+``--objects`` limits parts 2 (the shelf) and 3 to the objects listed.
 """
 
 from __future__ import annotations
@@ -61,6 +63,23 @@ def panel_hosted(design):
     return build_recipe(design, hosts)
 
 
+def shelf_recipe(time_limit: float, opts: dict) -> None:
+    """Part 2: the shelf recipe with every T on the top panel, every S90 on the lower."""
+    shelf = load_task(ROOT / "tasks" / "shelf.yaml")
+    sdesign = derive_designs(shelf).designs[0]
+    hosts = {}
+    for b, t in sdesign.brackets:
+        joined = {c.component for c in sdesign.joined(b)}
+        hosts[b] = "P_top" if t == "T" else "P_low" if t == "S90" else next(iter(joined))
+    recipe = build_recipe(sdesign, hosts)
+    res, wall = run("shelf", recipe, time_limit, **opts)
+    s = res.schedule
+    print(
+        f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan} bound {s.lower_bound:.1f} wall {wall:.1f} s",
+        flush=True,
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--time-limit", type=float, default=10.0)
@@ -76,7 +95,9 @@ def main() -> None:
     ap.add_argument(
         "--console-workers", type=int, default=1, help="workers for the console's recipe"
     )
+    ap.add_argument("--objects", default="table,shelf,chair,console")
     args = ap.parse_args()
+    objects = args.objects.split(",")
     opts = {"workers": args.workers, "deterministic": not args.nondeterministic}
     table = load_task(ROOT / "tasks" / "table.yaml")
     tdesign = derive_designs(table).designs[0]
@@ -92,20 +113,9 @@ def main() -> None:
                 flush=True,
             )
         print(f"table: 16 recipes, {proven} proven optimal, total wall {total:.1f} s", flush=True)
-    shelf = load_task(ROOT / "tasks" / "shelf.yaml")
-    sdesign = derive_designs(shelf).designs[0]
-    hosts = {}
-    for b, t in sdesign.brackets:
-        joined = {c.component for c in sdesign.joined(b)}
-        hosts[b] = "P_top" if t == "T" else "P_low" if t == "S90" else next(iter(joined))
-    recipe = build_recipe(sdesign, hosts)
-    res, wall = run("shelf", recipe, args.time_limit, **opts)
-    s = res.schedule
-    print(
-        f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan} bound {s.lower_bound:.1f} wall {wall:.1f} s",
-        flush=True,
-    )
-    for name in ("table", "shelf", "chair", "console"):
+    if "shelf" in objects:
+        shelf_recipe(args.time_limit, opts)
+    for name in objects:
         task = load_task(ROOT / "tasks" / f"{name}.yaml")
         design = derive_designs(task).designs[0]
         r = (

@@ -15,7 +15,8 @@ Two ways, chosen by the number of recipes (``docs/outputs.md``):
   allows are removed first (the unary rules become domains); a recipe of the whole
   model that the rules reject is cut with clingo's core; the next plans exclude every
   recipe of the strategies already found. ``time_limit`` is per plan there, shared by
-  the searches (``ORDER_SHARE``, ``SCHEDULE_SHARE``, ``OWN_SHARE``, the rest).
+  the searches (``ORDER_SHARE``, ``SCHEDULE_SHARE``, ``POLISH_SHARE``, ``OWN_SHARE``,
+  the rest).
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ from tmp.sequence import (
     hint_for,
     in_order,
     plan_order,
+    polish,
     why_no_order,
 )
 from tmp.symmetry import canonical, mirror, start_orders, symmetry_group
@@ -75,7 +77,18 @@ SCHEDULE_SHARE = 0.3
 better order and schedule by greedy schemes (GREEDY_PER_SECOND), a third for CP-SAT
 in the best order."""
 
-OWN_SHARE = 0.3
+POLISH_SHARE = 0.25
+"""float: The share for the local search over the greedy scheme's priorities from the
+best greedy schedule (:func:`tmp.sequence.polish`), POLISH_PER_SECOND trials a second;
+before CP-SAT in the best order. On the console it is what closes the one-second
+slivers of idle before the holds, which CP-SAT does not do in this time."""
+
+POLISH_PER_SECOND = 80
+"""int: Trial schedules of that local search per second of its share, a count so that
+runs are reproducible: about the share on the console (a trial takes about 11 ms
+there); the share's wall clock is a cap behind it."""
+
+OWN_SHARE = 0.2
 """float: The share for the recipe's own model (anchor and order free), hinted with the
 best schedule so far. The rest goes to the whole model (hosts and anchor free), hinted
 with the best. The plan's time limit is also a cap on its wall-clock time (a search it
@@ -647,7 +660,7 @@ def _rank_chosen(
         )
         whole = solve(
             model,
-            time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE - OWN_SHARE) * time_limit,
+            time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE - POLISH_SHARE - OWN_SHARE) * time_limit,
             workers=workers,
             seed=seed,
             deterministic=deterministic,
@@ -763,8 +776,10 @@ def _recipe_schedules(
 ) -> tuple[tuple[str, ...], list[tuple[OperationsModel, Schedule]], float]:
     """A recipe scheduled from a placement order, from ``clock`` + ORDER_SHARE of
     ``time_limit``: the anchor sweep (:func:`_best_anchor`), greedy schemes over orders
-    and priorities from the anchor it keeps, and CP-SAT in the best order
-    (SCHEDULE_SHARE), then CP-SAT on the recipe's own model ``own`` (with its
+    and priorities from the anchor it keeps (two thirds of SCHEDULE_SHARE), the local
+    search over the greedy scheme's priorities from the best (POLISH_SHARE), CP-SAT in
+    the best order (the last third of SCHEDULE_SHARE), then CP-SAT on the recipe's own
+    model ``own`` (with its
     bound, :func:`_with_bound`), the anchor and the order free, hinted with the best
     (``own_share``). Returns the order, the schedules found with their models, each
     checked by the validator, and the best bound proven for the recipe (its own
@@ -777,6 +792,10 @@ def _recipe_schedules(
     placed, ordered, start = best_order(
         anchored, order.order, max(0, tries - spent), seed, greedy_until, swept
     )
+    if start is not None:
+        polish_until = clock + (ORDER_SHARE + SCHEDULE_SHARE * 2 / 3 + POLISH_SHARE) * time_limit
+        trials = round(POLISH_PER_SECOND * POLISH_SHARE * time_limit)
+        start = polish(ordered, placed, start, trials, seed, polish_until)
     ordered = _with_bound(ordered)
     third = SCHEDULE_SHARE * time_limit / 3
     fixed = solve(
@@ -793,7 +812,7 @@ def _recipe_schedules(
     bound = own.model.known_lower_bound
     if found and own_share > 0:
         best = min((s for _om, s in found), key=lambda s: s.makespan or math.inf)
-        wall = clock + (ORDER_SHARE + SCHEDULE_SHARE + own_share) * time_limit
+        wall = clock + (ORDER_SHARE + SCHEDULE_SHARE + POLISH_SHARE + own_share) * time_limit
         free = solve(
             own.model,
             time_limit=own_share * time_limit,
@@ -914,7 +933,7 @@ def schedule_by_order(
         order,
         clock,
         time_limit,
-        1 - ORDER_SHARE - SCHEDULE_SHARE - CHECK_SHARE,
+        1 - ORDER_SHARE - SCHEDULE_SHARE - POLISH_SHARE - CHECK_SHARE,
         workers,
         seed,
         deterministic,

@@ -26,7 +26,7 @@ from asp.recipes import Recipe
 from asp.sequence import HostCost, Mating, Order, find_order
 from asp.task import Task
 from cpsat import Precedence, Schedule
-from cpsat.greedy import greedy_schedule
+from cpsat.greedy import greedy_schedule, improve_priorities
 from tmp.operations import OperationsModel
 
 EARLY_BUILDS = 0.3
@@ -286,14 +286,7 @@ def greedy_for(
     one): other schedules of the same order, for a search to pick from.
     """
     rank = {e: k for k, e in enumerate(order)}
-    choices = {c.name: c.options[0] for c in om.model.choices if len(c.options) == 1}
-    choices.update({c.name: "direct" for c in om.model.choices if c.name.startswith("route:")})
-    for k, e in enumerate(order):
-        approach = approach_in(om, e, set(order[:k]))
-        if approach:
-            choices[f"approach:{e}"] = approach
-    element = {i.id: om.unit(i.element) for i in om.info}
-    orders = {o.name: rank[element[o.before]] < rank[element[o.after]] for o in om.model.orders}
+    choices, orders = _decided(om, order)
     mover = {
         a.id: max((om.unit(a.host or ""), om.unit(a.other)), key=lambda e: rank.get(e, -1))
         for a in om.assemblies
@@ -316,3 +309,36 @@ def greedy_for(
         return group, index[op_id]
 
     return greedy_schedule(om.model, choices, orders, priority)
+
+
+def polish(
+    om: OperationsModel,
+    order: Sequence[str],
+    start: Schedule,
+    tries: int,
+    seed: int,
+    deadline: float,
+) -> Schedule:
+    """``start``, a greedy schedule of :func:`in_order`'s model for ``order``, improved
+    by the local search over the greedy scheme's priorities
+    (:func:`cpsat.greedy.improve_priorities`) with the choices and order values that
+    :func:`greedy_for` gives it: never longer."""
+    choices, orders = _decided(om, order)
+    return improve_priorities(om.model, choices, orders, start, tries, seed, deadline)
+
+
+def _decided(om: OperationsModel, order: Sequence[str]) -> tuple[dict[str, str], dict[str, bool]]:
+    """The choices and order literals of :func:`in_order`'s model that the greedy scheme
+    takes as given: elements that may go straight from storage do, each element takes
+    the approach the elements placed before it allow, and an order literal holds when
+    its ``before`` element comes first in ``order``."""
+    rank = {e: k for k, e in enumerate(order)}
+    choices = {c.name: c.options[0] for c in om.model.choices if len(c.options) == 1}
+    choices.update({c.name: "direct" for c in om.model.choices if c.name.startswith("route:")})
+    for k, e in enumerate(order):
+        approach = approach_in(om, e, set(order[:k]))
+        if approach:
+            choices[f"approach:{e}"] = approach
+    element = {i.id: om.unit(i.element) for i in om.info}
+    orders = {o.name: rank[element[o.before]] < rank[element[o.after]] for o in om.model.orders}
+    return choices, orders

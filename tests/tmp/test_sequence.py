@@ -27,6 +27,7 @@ from tmp.sequence import (
     in_order,
     is_order,
     plan_order,
+    polish,
 )
 
 
@@ -201,6 +202,10 @@ def test_greedy_and_better_orders(name: str) -> None:
     better, om, s = best_order(anchored, order.order, 20, 0, math.inf)
     assert is_order(anchored, better) and better[0] == order.anchor
     assert s is not None and s.makespan <= first.makespan and not validate(om.model, s)
+    # the local search over priorities: valid, never longer, the same for one seed
+    polished = polish(om, better, s, 30, 0, math.inf)
+    assert polished.makespan <= s.makespan and not validate(om.model, polished)
+    assert polish(om, better, s, 30, 0, math.inf) == polished
 
 
 def test_console_orders_with_flats() -> None:

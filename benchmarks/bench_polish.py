@@ -1,0 +1,79 @@
+"""The local search over the greedy scheme's priorities against CP-SAT, in one order
+(docs/scheduler.md, BENCHMARKS.md).
+
+Usage: .venv/bin/python benchmarks/bench_polish.py [--task console] [--tries 300,1000,2000]
+       [--cpsat 6,30]
+
+The recipe and placement order that clingo finds cheapest for the task (the choose
+method's first step, ``tmp.sequence.plan_order`` on the whole model, 6 s and its
+conflict budget), scheduled in that order (``tmp.sequence.in_order``): the greedy
+scheme with the default priorities, then ``tmp.sequence.polish`` from it with each
+``--tries`` count (seed 0), then CP-SAT (one worker, deterministic, seed 0) from the
+greedy schedule for each ``--cpsat`` time limit. Every schedule is checked by the
+validator. Prints makespan, the recipe bound and the wall time of each.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from asp.design import derive_designs
+from asp.recipes import build_recipe
+from asp.task import load_task
+from cpsat import solve, validate
+from tmp.operations import build_operations, recipe_bound
+from tmp.plans import _conflicts
+from tmp.scene import load_scene
+from tmp.sequence import greedy_for, in_order, plan_order, polish
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--task", default="console")
+    ap.add_argument("--tries", default="300,1000,2000")
+    ap.add_argument("--cpsat", default="6,30", help="CP-SAT time limits, in seconds")
+    args = ap.parse_args()
+    task = load_task(ROOT / "tasks" / f"{args.task}.yaml")
+    design = derive_designs(task).designs[0]
+    scene = load_scene()
+    base = build_operations(task, design, scene)
+    order = plan_order(task, design, base, timeout=6.0, conflicts=_conflicts(60.0))
+    if order.status in ("none", "unknown"):
+        print(f"{task.name}: no placement order ({order.status})")
+        return
+    recipe = build_recipe(design, dict(order.hosts))
+    om = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
+    ordered = in_order(om, order.order)
+    bound = recipe_bound(om)
+    t0 = time.perf_counter()
+    start = greedy_for(ordered, order.order)
+    assert start is not None and not validate(ordered.model, start)
+    head = f"{task.name} {recipe.id}, anchor {order.anchor}, {len(ordered.model.operations)} ops"
+    print(
+        f"{head}: greedy {start.makespan} (bound {bound:.1f}); "
+        f"wall {time.perf_counter() - t0:.2f} s",
+        flush=True,
+    )
+    for tries in (int(x) for x in args.tries.split(",")):
+        t0 = time.perf_counter()
+        s = polish(ordered, order.order, start, tries, 0, float("inf"))
+        wall = time.perf_counter() - t0
+        assert not validate(ordered.model, s)
+        print(f"{head}: polish {tries} trials: {s.makespan}; wall {wall:.1f} s", flush=True)
+    for limit in (float(x) for x in args.cpsat.split(",")):
+        t0 = time.perf_counter()
+        s = solve(ordered.model, time_limit=limit, hint=start, explain=False)
+        wall = time.perf_counter() - t0
+        assert not s.status.has_solution or not validate(ordered.model, s)
+        print(
+            f"{head}: CP-SAT time_limit {limit:g}: {s.status} {s.makespan}; wall {wall:.1f} s",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()
