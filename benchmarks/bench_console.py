@@ -7,7 +7,7 @@ Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--time-lim
    ``coassembly solve TASK --top 1 --time-limit 60`` (one worker, deterministic), timed
    on the wall clock. With a plan: its makespan, its proven bound and the gap, and the
    plan's own agent loads and longest precedence chain, each checked against the
-   bound. Without one: the reason.
+   bound, and the idle gaps of its busiest agent. Without one: the reason.
 2. ``--recipes`` random recipes that have a placement order (``random_recipes``: the
    cheapest under random host costs; uniform random hosts almost never have one),
    each scheduled on its own by ``tmp.plans.schedule_by_order`` (clingo's order for
@@ -98,6 +98,26 @@ def solve_60(task, design, scene, time_limit: float) -> None:
         print(f"  {agent} busy {load:.1f} s in the plan; bound >= it: {ok}", flush=True)
     ok = "yes" if s.lower_bound >= chain - 1e-9 else "NO"
     print(f"  longest precedence chain in the plan {chain:.1f} s; bound >= it: {ok}", flush=True)
+    busiest = max(loads, key=loads.__getitem__)
+    gaps = idle_gaps(s, busiest)
+    print(
+        f"  {busiest} idle {sum(g for _t, g in gaps):.1f} s in {len(gaps)} gaps: "
+        + ", ".join(f"{g:g} s at {t:g}" for t, g in gaps),
+        flush=True,
+    )
+
+
+def idle_gaps(s, agent: str) -> list[tuple[float, float]]:
+    """(start, length) of every idle gap of ``agent`` in schedule ``s``, the last one
+    up to the makespan included."""
+    gaps, free = [], 0.0
+    for op in sorted((o for o in s.operations if agent in o.agents), key=lambda o: o.start):
+        if op.start > free + 1e-9:
+            gaps.append((free, op.start - free))
+        free = max(free, op.end)
+    if s.makespan > free + 1e-9:
+        gaps.append((free, s.makespan - free))
+    return gaps
 
 
 _WORKER: dict = {}

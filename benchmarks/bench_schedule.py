@@ -21,6 +21,8 @@ import argparse
 import time
 from pathlib import Path
 
+from bench_console import idle_gaps
+
 from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
 from asp.task import load_task
@@ -148,6 +150,12 @@ def main() -> None:
                 f"{name}: recipe {r.id}: {s.status} makespan {s.makespan:.1f} s (bound "
                 f"{s.lower_bound:.1f}) vs sequential {seq:.1f} s: {seq / s.makespan:.2f}x; "
                 f"wall {wall:.1f} s",
+                flush=True,
+            )
+            gaps = idle_gaps(s, "operator")
+            print(
+                f"{name}: operator idle {sum(g for _t, g in gaps):.1f} s in {len(gaps)} gaps: "
+                + ", ".join(f"{g:g} s at {t:g}" for t, g in gaps),
                 flush=True,
             )
             continue

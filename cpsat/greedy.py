@@ -51,6 +51,11 @@ GAP_STEPS = 0.8
 """float: The share of :func:`improve_priorities`' steps that pull work into an idle
 gap of the busiest agent; the others redraw one operation's tie-breaker."""
 
+GAP_WAITS = 0.3
+"""float: The share of gap-filling steps that pull the operation ending the gap, with
+its predecessors, ahead of an operation that starts during the gap (the robot brings
+the anchor first while the human waits for a panel and a bracket)."""
+
 GAP_REACH = 7
 """int: A gap-filling step pulls one of the busiest agent's next this many operations
 after the gap."""
@@ -105,8 +110,20 @@ def improve_priorities(
         if gaps and rng.random() < GAP_STEPS:
             after, ops = rng.choice(gaps)
             root = leader.get(ops[after].id, ops[after].id)
-            pulled = rng.choice(ops[after + 1 : after + 1 + GAP_REACH] or [ops[after]])
-            _pull(trial, shape.preds, pulled.id, (trial[root][0], trial[root][1] - rng.random()))
+            opened = ops[after - 1].end if after else 0.0
+            during = [
+                o.id
+                for o in current.operations
+                if opened <= o.start < ops[after].start and o.id != root
+            ]
+            if during and rng.random() < GAP_WAITS:
+                # The gap's end waited for work done during it: have that wait instead.
+                target = rng.choice(during)
+                _pull(trial, shape.preds, root, (trial[target][0], trial[target][1] - rng.random()))
+            else:
+                pulled = rng.choice(ops[after + 1 : after + 1 + GAP_REACH] or [ops[after]])
+                key = (trial[root][0], trial[root][1] - rng.random())
+                _pull(trial, shape.preds, pulled.id, key)
         else:
             op = rng.choice(ids)
             trial[op] = (trial[op][0], rng.uniform(-1.0, float(len(ids))))
