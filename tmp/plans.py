@@ -85,8 +85,10 @@ slivers of idle before the holds, which CP-SAT does not do in this time."""
 
 POLISH_PER_SECOND = 80
 """int: Trial schedules of that local search per second of its share, a count so that
-runs are reproducible: about the share on the console (a trial takes about 11 ms
-there); the share's wall clock is a cap behind it."""
+runs are reproducible. A trial takes 11 to 15 ms on the console, so the count can
+outrun the share itself; the cap behind it is the share's end on the clock, which
+carries over what the order search and the greedy schemes left: on the console's 60 s
+plan, 1200 trials take 14.2 s with 20.0 s left to the cap when they start."""
 
 OWN_SHARE = 0.2
 """float: The share for the recipe's own model (anchor and order free), hinted with the
