@@ -84,10 +84,13 @@ def improve_priorities(
     done. So a step takes an idle gap of the busiest agent, the operation that ends it
     (or, for a max-lag follower, the operation it follows), and one of the agent's
     next GAP_REACH operations, and gives that operation and every predecessor keyed
-    after it a key just ahead; the other steps (1 - GAP_STEPS) redraw one operation's
-    tie-breaker. A trial schedule no longer than the best replaces it, so the search
-    walks plateaus. Keys start as the operations' start times in ``start`` (ties by
-    end), which the scheme reproduces or improves.
+    after it a key just ahead. Some of those steps (GAP_WAITS) instead key the operation
+    that ends the gap, with its predecessors, just ahead of an operation that starts
+    during the gap, so that the work it waited for waits instead. The other steps
+    (1 - GAP_STEPS) redraw one operation's tie-breaker. A trial schedule no longer than
+    the current one replaces it, so the search walks plateaus. Keys start as the
+    operations' start times in ``start`` (ties by end), from which the scheme usually
+    rebuilds ``start``; the result is ``start`` unless a shorter schedule is found.
 
     ``tries`` trial schedules with ``random.Random(seed)``, fewer once
     ``time.perf_counter()`` passes ``deadline``: reproducible unless the clock stops it.

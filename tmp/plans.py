@@ -781,9 +781,8 @@ def _recipe_schedules(
     and priorities from the anchor it keeps (two thirds of SCHEDULE_SHARE), the local
     search over the greedy scheme's priorities from the best (POLISH_SHARE), CP-SAT in
     the best order (the last third of SCHEDULE_SHARE), then CP-SAT on the recipe's own
-    model ``own`` (with its
-    bound, :func:`_with_bound`), the anchor and the order free, hinted with the best
-    (``own_share``). Returns the order, the schedules found with their models, each
+    model ``own`` (with its bound, :func:`_with_bound`), the anchor and the order free,
+    hinted with the best (``own_share``). Returns the order, the schedules found with their models, each
     checked by the validator, and the best bound proven for the recipe (its own
     model's, or the recipe bound)."""
     greedy_until = clock + (ORDER_SHARE + SCHEDULE_SHARE * 2 / 3) * time_limit
