@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
-from hypothesis import assume, given
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from cpsat import (
@@ -139,15 +141,18 @@ def test_improve_priorities_closes_the_sliver_before_a_hold() -> None:
     assert improve_priorities(model, {}, {}, start, tries=0, seed=0) is start
 
 
+@settings(suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(models(), st.integers(0, 3))
 def test_improve_priorities_is_valid_and_never_longer(model: SchedulingModel, seed: int) -> None:
-    """On generated models (without order literals or forbidden combinations, which the
-    scheme leaves to its caller): the result is the start or a valid schedule no longer."""
-    assume(not model.orders and not model.forbidden)
+    """On generated models: the result is the start or a valid schedule no longer. The
+    scheme leaves false order literals and forbidden combinations to its caller, so
+    every order literal is true here (kept as a precedence) and the combinations go."""
+    model = replace(model, forbidden=())
     choices = {c.name: c.options[0] for c in model.choices}
-    start = greedy_schedule(model, choices, {}, priority=lambda op: (op,))
+    orders = {o.name: True for o in model.orders}
+    start = greedy_schedule(model, choices, orders, priority=lambda op: (op,))
     assume(start is not None and not validate(model, start))
     assert start is not None and start.makespan is not None
-    better = improve_priorities(model, choices, {}, start, tries=20, seed=seed)
+    better = improve_priorities(model, choices, orders, start, tries=20, seed=seed)
     assert better.makespan is not None and better.makespan <= start.makespan
     assert not validate(model, better)
