@@ -98,18 +98,12 @@ def solve_60(task, design, scene, time_limit: float) -> None:
         print(f"  {agent} busy {load:.1f} s in the plan; bound >= it: {ok}", flush=True)
     ok = "yes" if s.lower_bound >= chain - 1e-9 else "NO"
     print(f"  longest precedence chain in the plan {chain:.1f} s; bound >= it: {ok}", flush=True)
-    busiest = max(loads, key=loads.__getitem__)
-    gaps = idle_gaps(s, busiest)
-    print(
-        f"  {busiest} idle {sum(g for _t, g in gaps):.1f} s in {len(gaps)} gaps: "
-        + ", ".join(f"{g:g} s at {t:g}" for t, g in gaps),
-        flush=True,
-    )
+    print(f"  {idle_line(s, max(loads, key=loads.__getitem__))}", flush=True)
 
 
-def idle_gaps(s, agent: str) -> list[tuple[float, float]]:
-    """(start, length) of every idle gap of ``agent`` in schedule ``s``, the last one
-    up to the makespan included."""
+def idle_line(s, agent: str) -> str:
+    """Every idle gap of ``agent`` in schedule ``s``, the last one up to the makespan
+    included, in one line: the total, the count, and each gap's length and start."""
     gaps, free = [], 0.0
     for op in sorted((o for o in s.operations if agent in o.agents), key=lambda o: o.start):
         if op.start > free + 1e-9:
@@ -117,7 +111,9 @@ def idle_gaps(s, agent: str) -> list[tuple[float, float]]:
         free = max(free, op.end)
     if s.makespan > free + 1e-9:
         gaps.append((free, s.makespan - free))
-    return gaps
+    return f"{agent} idle {sum(g for _t, g in gaps):.1f} s in {len(gaps)} gaps: " + ", ".join(
+        f"{g:g} s at {t:g}" for t, g in gaps
+    )
 
 
 _WORKER: dict = {}

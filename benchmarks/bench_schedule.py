@@ -21,7 +21,7 @@ import argparse
 import time
 from pathlib import Path
 
-from bench_console import idle_gaps
+from bench_console import idle_line
 
 from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
@@ -152,12 +152,7 @@ def main() -> None:
                 f"wall {wall:.1f} s",
                 flush=True,
             )
-            gaps = idle_gaps(s, "operator")
-            print(
-                f"{name}: operator idle {sum(g for _t, g in gaps):.1f} s in {len(gaps)} gaps: "
-                + ", ".join(f"{g:g} s at {t:g}" for t, g in gaps),
-                flush=True,
-            )
+            print(f"{name}: {idle_line(s, 'operator')}", flush=True)
             continue
         res, wall = run(name, r, args.time_limit, **opts)
         s = res.schedule
