@@ -1,16 +1,18 @@
-"""The local search over the greedy scheme's priorities against CP-SAT, in one order
-(docs/scheduler.md, BENCHMARKS.md).
+"""The local search over the greedy scheme's priorities and the time windows against
+CP-SAT, in one order (docs/scheduler.md, BENCHMARKS.md).
 
 Usage: .venv/bin/python benchmarks/bench_polish.py [--task console] [--tries 300,1000,2000]
-       [--cpsat 6,30]
+       [--cpsat 6,30] [--windows 12,60]
 
 The recipe and placement order that clingo finds cheapest for the task (the choose
 method's first step, ``tmp.sequence.plan_order`` on the whole model, 6 s and its
 conflict budget), scheduled in that order (``tmp.sequence.in_order``): the greedy
 scheme with the default priorities, then ``tmp.sequence.polish`` from it with each
 ``--tries`` count (seed 0), then CP-SAT (one worker, deterministic, seed 0) from the
-greedy schedule for each ``--cpsat`` time limit. Every schedule is checked by the
-validator. Prints makespan, the recipe bound and the wall time of each.
+greedy schedule for each ``--cpsat`` time limit, then ``cpsat.improve_windows`` from
+the schedule of the last ``--tries`` count with each ``--windows`` count of windows
+(one worker, seed 0). Every schedule is checked by the validator. Prints makespan, the
+recipe bound and the wall time of each.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from pathlib import Path
 from asp.design import derive_designs
 from asp.recipes import build_recipe
 from asp.task import load_task
-from cpsat import solve, validate
+from cpsat import improve_windows, solve, validate
 from tmp.operations import build_operations, recipe_bound
 from tmp.plans import _conflicts
 from tmp.scene import load_scene
@@ -36,6 +38,7 @@ def main() -> None:
     ap.add_argument("--task", default="console")
     ap.add_argument("--tries", default="300,1000,2000")
     ap.add_argument("--cpsat", default="6,30", help="CP-SAT time limits, in seconds")
+    ap.add_argument("--windows", default="12,60", help="counts of windows re-solved")
     args = ap.parse_args()
     task = load_task(ROOT / "tasks" / f"{args.task}.yaml")
     design = derive_designs(task).designs[0]
@@ -58,12 +61,13 @@ def main() -> None:
         f"wall {time.perf_counter() - t0:.2f} s",
         flush=True,
     )
+    polished = start
     for tries in (int(x) for x in args.tries.split(",")):
         t0 = time.perf_counter()
-        s = polish(ordered, order.order, start, tries, 0, float("inf"))
+        polished = polish(ordered, order.order, start, tries, 0, float("inf"))
         wall = time.perf_counter() - t0
-        assert not validate(ordered.model, s)
-        print(f"{head}: polish {tries} trials: {s.makespan}; wall {wall:.1f} s", flush=True)
+        assert not validate(ordered.model, polished)
+        print(f"{head}: polish {tries} trials: {polished.makespan}; wall {wall:.1f} s", flush=True)
     for limit in (float(x) for x in args.cpsat.split(",")):
         t0 = time.perf_counter()
         s = solve(ordered.model, time_limit=limit, hint=start, explain=False)
@@ -71,6 +75,17 @@ def main() -> None:
         assert not s.status.has_solution or not validate(ordered.model, s)
         print(
             f"{head}: CP-SAT time_limit {limit:g}: {s.status} {s.makespan}; wall {wall:.1f} s",
+            flush=True,
+        )
+    for count in (int(x) for x in args.windows.split(",")):
+        t0 = time.perf_counter()
+        found = improve_windows(ordered.model, polished, windows=count)
+        wall = time.perf_counter() - t0
+        assert not validate(ordered.model, found.schedule)
+        print(
+            f"{head}: windows from the last polish, {count} at most: {found.schedule.makespan} "
+            f"({found.schedule.status}; {found.windows} solved, {found.improved} shorter, "
+            f"last width {found.width:.0f} s); wall {wall:.1f} s",
             flush=True,
         )
 

@@ -10,6 +10,8 @@ from cpsat.errors import ModelError as ModelError
 from cpsat.errors import ParameterError as ParameterError
 from cpsat.gantt import plot_gantt as plot_gantt
 from cpsat.gantt import save_gantt as save_gantt
+from cpsat.lns import WindowSearch as WindowSearch
+from cpsat.lns import improve_windows as improve_windows
 from cpsat.model import AfterOneOf as AfterOneOf
 from cpsat.model import Agent as Agent
 from cpsat.model import AgentOption as AgentOption
@@ -17,6 +19,7 @@ from cpsat.model import Choice as Choice
 from cpsat.model import Forbidden as Forbidden
 from cpsat.model import Guard as Guard
 from cpsat.model import GuardWeights as GuardWeights
+from cpsat.model import IdleBefore as IdleBefore
 from cpsat.model import Makespan as Makespan
 from cpsat.model import Objective as Objective
 from cpsat.model import Operation as Operation
@@ -27,7 +30,6 @@ from cpsat.model import SchedulingModel as SchedulingModel
 from cpsat.model import Span as Span
 from cpsat.model import StartOrder as StartOrder
 from cpsat.model import SumOfEnds as SumOfEnds
-from cpsat.model import WorkDone as WorkDone
 from cpsat.schedule import ObjectiveResult as ObjectiveResult
 from cpsat.schedule import Schedule as Schedule
 from cpsat.schedule import ScheduledOperation as ScheduledOperation
@@ -36,6 +38,7 @@ from cpsat.schedule import SolveStatus as SolveStatus
 from cpsat.solve import DEFAULT_SEED as DEFAULT_SEED
 from cpsat.solve import DEFAULT_TIME_LIMIT as DEFAULT_TIME_LIMIT
 from cpsat.solve import DEFAULT_WORKERS as DEFAULT_WORKERS
+from cpsat.solve import reschedule_window as reschedule_window
 from cpsat.solve import solve as solve
 from cpsat.symmetry import is_symmetry as is_symmetry
 from cpsat.symmetry import maps_onto as maps_onto

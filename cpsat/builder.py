@@ -46,6 +46,7 @@ from cpsat.model import (
     Forbidden,
     Guard,
     GuardWeights,
+    IdleBefore,
     Makespan,
     Objective,
     Operation,
@@ -53,7 +54,6 @@ from cpsat.model import (
     SchedulingModel,
     Span,
     SumOfEnds,
-    WorkDone,
 )
 from cpsat.time import to_ticks
 
@@ -481,25 +481,32 @@ class Builder:
             return sum(self._end_or_zero(op_id) for op_id in op_ids)
         if isinstance(objective, GuardWeights):
             return sum(weight * self.literal(guard) for guard, weight in objective.terms)
-        if isinstance(objective, WorkDone):
-            return self._work_done(objective)
+        if isinstance(objective, IdleBefore):
+            return self._idle_before(objective)
         raise TypeError(f"not an objective: {objective!r}")
 
-    def _work_done(self, objective: WorkDone) -> cp_model.IntVar:
-        """A time by which the kind's work done adds up to the objective's seconds."""
-        by = self._int(0, self.horizon, f"work_done[{objective.kind},{objective.seconds}]")
+    def _idle_before(self, objective: IdleBefore) -> cp_model.LinearExprT:
+        """The agent's idle time before its finished work adds up to the seconds."""
+        agent = objective.agent
+        by = self._int(0, self.horizon, f"idle_before[{agent},{objective.seconds}].by")
         terms = []
         for op_id, op in self.ops.items():
             for alt in op.alts:
-                count = sum(self._kind_of[a] == objective.kind for a in alt.agents)
-                if count:
-                    done = self._bool(f"done_by[{op_id},{alt.option},{','.join(alt.agents)}]")
+                if agent in alt.agents:
+                    done = self._bool(f"done_by[{op_id},{alt.option},{agent}]")
                     self.cp.add_implication(done, alt.present)
                     self.cp.add(op.end <= by).only_enforce_if(done)
-                    terms.append(alt.length * count * done)
+                    terms.append(alt.length * done)
         need = -(-to_ticks(objective.seconds) // self.grain)
-        self.cp.add(sum(terms) >= need)
-        return by
+        done = sum(terms)
+        self.cp.add(done >= need)
+        # Redundant for the search, which needs no more: the agent's finished work fits
+        # before ``by``, and the first end at which it reaches ``need`` overshoots by
+        # less than one operation.
+        self.cp.add(done <= by)
+        longest = max((alt.length for op in self.ops.values() for alt in op.alts), default=0)
+        self.cp.add(done <= need + max(longest - 1, 0))
+        return by - done
 
 
 def _grain(model: SchedulingModel) -> int:

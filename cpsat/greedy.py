@@ -138,16 +138,22 @@ def improve_priorities(
     return best
 
 
-def _gaps(s: Schedule) -> list[tuple[int, list[ScheduledOperation]]]:
-    """The idle gaps of the agent with the most work in ``s``: (index of the operation
-    that ends the gap, that agent's operations by start)."""
+def busiest_agent(s: Schedule) -> str | None:
+    """The agent with the most work in ``s`` (the first by name among equals), None
+    when nothing is scheduled: its idle gaps are where a shorter schedule is found."""
     busy: dict[str, float] = defaultdict(float)
     for op in s.operations:
         for a in op.agents:
             busy[a] += op.end - op.start
-    if not busy:
+    return max(sorted(busy), key=busy.__getitem__) if busy else None
+
+
+def _gaps(s: Schedule) -> list[tuple[int, list[ScheduledOperation]]]:
+    """The idle gaps of the agent with the most work in ``s``: (index of the operation
+    that ends the gap, that agent's operations by start)."""
+    agent = busiest_agent(s)
+    if agent is None:
         return []
-    agent = max(sorted(busy), key=busy.__getitem__)
     ops = sorted((op for op in s.operations if agent in op.agents), key=lambda o: o.start)
     gaps, free = [], 0.0
     for i, op in enumerate(ops):

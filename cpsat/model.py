@@ -288,21 +288,22 @@ class GuardWeights:
 
 
 @dataclass(frozen=True)
-class WorkDone:
-    """Objective: the earliest time by which the operations that agents of ``kind`` do
-    add up to ``seconds`` of their work (a joint operation counts once per such agent).
+class IdleBefore:
+    """Objective: the time ``agent`` is idle before it has done ``seconds`` of work.
 
-    Minimised on its own it measures how fast work can ramp up: with one agent of the
-    kind, that agent is idle for at least the optimum minus ``seconds`` before it has
-    done that much, whatever the schedule. Callers turn this into makespan bounds.
+    In a schedule, take the first end of one of the agent's operations at which its
+    finished operations add up to at least ``seconds``; the objective is that time
+    minus their total. Idle time only grows, so whatever the schedule the agent idles
+    at least the optimum (and CP-SAT's proven bound) before it has done that much
+    work. Callers turn this into makespan bounds.
     """
 
-    kind: str
+    agent: str
     seconds: float
-    name: str = "work_done"
+    name: str = "idle_before"
 
 
-Objective = Makespan | SumOfEnds | GuardWeights | WorkDone
+Objective = Makespan | SumOfEnds | GuardWeights | IdleBefore
 
 
 @dataclass(frozen=True)
@@ -604,9 +605,9 @@ class _Checker:
                 for guard, weight in objective.terms:
                     if isinstance(weight, bool) or not isinstance(weight, int):
                         raise ModelError(f"{where}: weight of {guard} must be an integer")
-            elif isinstance(objective, WorkDone):
-                if objective.kind not in {a.kind for a in self.model.agents}:
-                    raise ModelError(f"{where}: no agent of kind {objective.kind!r}")
+            elif isinstance(objective, IdleBefore):
+                if objective.agent not in {a.name for a in self.model.agents}:
+                    raise ModelError(f"{where}: no agent named {objective.agent!r}")
                 self._seconds(where, objective.seconds)
             elif not isinstance(objective, Makespan):
                 raise ModelError(f"objectives: {objective!r} is not an objective")

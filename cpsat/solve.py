@@ -46,7 +46,7 @@ import logging
 import math
 import os
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ortools.sat.python import cp_model
 
@@ -55,11 +55,11 @@ from cpsat.errors import CpsatError, ParameterError
 from cpsat.model import (
     Guard,
     GuardWeights,
+    IdleBefore,
     Makespan,
     Objective,
     SchedulingModel,
     SumOfEnds,
-    WorkDone,
 )
 from cpsat.schedule import (
     ObjectiveResult,
@@ -183,6 +183,93 @@ def solve(
         seed=seed,
         workers=workers,
         time_limit=time_limit,
+    )
+
+
+def reschedule_window(
+    model: SchedulingModel,
+    schedule: Schedule,
+    start: float,
+    end: float,
+    *,
+    time_limit: float = DEFAULT_TIME_LIMIT,
+    workers: int = DEFAULT_WORKERS,
+    seed: int = DEFAULT_SEED,
+    deterministic: bool = True,
+    wall_limit: float | None = None,
+) -> Schedule:
+    """``schedule`` with the operations that start in ``[start, end)`` scheduled again,
+    for the shortest makespan; a large-neighbourhood step (:mod:`cpsat.lns`).
+
+    The choices stay as they are. Operations that start before ``start`` keep their
+    times and ways; those that start at ``end`` or later keep their ways and their
+    times relative to one another, and move earlier together by one shift that CP-SAT
+    chooses. Those in the window are free: time, order and way (agents). So a window
+    can close an idle gap and pull the rest of the schedule in after it. The result is
+    never longer (``schedule`` is the hint and stays feasible). Its ``lower_bound``
+    is the model's static bound (:mod:`cpsat.bounds`, the known bound included), never
+    the window's (optimal within one window is not optimal) nor ``schedule``'s (which
+    may come from a narrower model): the status is OPTIMAL only when the makespan meets
+    that bound, FEASIBLE otherwise.
+
+    ``schedule`` must be a schedule of ``model``, with a solution; the parameters are
+    those of :func:`solve`, the objective the makespan alone.
+    """
+    model.check()
+    _check_parameters(time_limit, workers, seed, wall_limit)
+    if not schedule.status.has_solution:
+        raise ParameterError("reschedule_window needs a schedule with a solution")
+    clock = time.perf_counter()
+    model = replace(model, objectives=(Makespan(),))
+    builder = Builder(model)
+    _hint_schedule(builder, schedule)
+    cp, grain = builder.cp, builder.grain
+    chosen = dict(schedule.choices)
+    for (choice, option), var in builder.picks.items():
+        cp.add(var == int(chosen.get(choice) == option))
+    shift = cp.new_int_var(-builder.horizon, 0, "window_shift")
+    cp.add_hint(shift, 0)
+    scheduled = {op.id: op for op in schedule.operations}
+    for op_id, op in builder.ops.items():
+        done = scheduled.get(op_id)
+        cp.add(op.present == int(done is not None))
+        if done is None or start <= done.start < end:
+            continue
+        for alt in op.alts:
+            cp.add(alt.present == int((done.option, done.agents) == (alt.option, alt.agents)))
+        at = to_ticks(done.start) // grain
+        cp.add(op.start == (at if done.start < start else at + shift))
+    budget = _Budget(time_limit, workers, deterministic, wall_limit, time.perf_counter() - clock)
+    outcome = _lexicographic(builder, budget, workers, seed, False, None)
+    result = _schedule(
+        model,
+        outcome,
+        (),
+        wall_time=time.perf_counter() - clock,
+        deterministic_time=budget.used_deterministic,
+        seed=seed,
+        workers=workers,
+        time_limit=time_limit,
+    )
+    if result.makespan is None or (
+        schedule.makespan is not None and result.makespan > schedule.makespan
+    ):
+        # The budget ran out before CP-SAT had the hint back: the schedule as it was.
+        result = replace(
+            schedule,
+            wall_time=result.wall_time,
+            deterministic_time=result.deterministic_time,
+            seed=seed,
+            workers=workers,
+            time_limit=time_limit,
+        )
+    bound = to_seconds(builder.static_ticks)
+    makespan = result.makespan or 0.0
+    return replace(
+        result,
+        status=SolveStatus.OPTIMAL if bound >= makespan - 1e-9 else SolveStatus.FEASIBLE,
+        lower_bound=min(bound, makespan),
+        gap=(makespan - min(bound, makespan)) / makespan if makespan else 0.0,
     )
 
 
@@ -428,15 +515,15 @@ class _Solution:
             return sum(op.end for op in self.ops if not wanted or op.id in wanted)
         if isinstance(objective, GuardWeights):
             return sum(weight for guard, weight in objective.terms if self.holds(guard))
-        if isinstance(objective, WorkDone):
+        if isinstance(objective, IdleBefore):
             need = to_ticks(objective.seconds)
             done = 0
             for op in sorted(self.ops, key=lambda o: o.end):
-                count = sum(self.kinds[a] == objective.kind for a in op.agents)
-                done += (op.end - op.start) * count
-                if count and done >= need:
-                    return op.end
-            return 0 if need <= 0 else self.makespan
+                if need > 0 and objective.agent in op.agents:
+                    done += op.end - op.start
+                    if done >= need:
+                        return op.end - done
+            return 0
         raise TypeError(f"not an objective: {objective!r}")
 
 

@@ -37,13 +37,13 @@ from cpsat import (
     Choice,
     Forbidden,
     Guard,
+    IdleBefore,
     Operation,
     OrderLiteral,
     Precedence,
     Resource,
     SchedulingModel,
     Span,
-    WorkDone,
     solve,
 )
 from tmp.errors import TmpError
@@ -1133,41 +1133,52 @@ def human_idle_bound(om: OperationsModel, ramp: float = 0.0) -> float:
     return 0.0 if best is math.inf else best
 
 
-def ramp_up_idle(om: OperationsModel, time_limit: float = 1.0) -> float:
+RAMP_TIME_LIMIT = 5.0
+"""float: Seconds for each solve of :func:`ramp_up_idle`. The idle is harder to bound
+than the earliest time by which the work is done (which overstates the idle when the
+operation that reaches the work overshoots it): on the table's recipe r69202cbd99 with
+the top as anchor, CP-SAT proves 20 s of idle before 24 s of work in 4.4 s, none in 1 s."""
+
+
+def ramp_up_idle(om: OperationsModel, time_limit: float | None = None) -> float:
     """A proven idle time of the one human before the build spots' work is done; 0 if
     none is proven or the model is not of that shape.
 
-    For a model with one anchor and one human, minimise the time by which the human has
-    done W seconds of work (cpsat.WorkDone), for W the spot work of each element: the
-    human is idle at least that time minus W before it has done W. Every element's
-    spot work precedes its move, so this idle comes before the last move, during which
-    human_idle_bound counts the human idle too: the two add up. The solves are short;
-    what they prove (CP-SAT's bound, not a schedule found) is what counts.
+    For a model with one anchor and one human, minimise the human's idle time before it
+    has done W seconds of work (cpsat.IdleBefore), for W the spot work of each element.
+    Every element's spot work precedes its move, so this idle comes before the last
+    move, during which human_idle_bound counts the human idle too: the two add up. The
+    solves are short (``time_limit`` each, RAMP_TIME_LIMIT by default); what they prove
+    (CP-SAT's bound, not a schedule found) is what counts.
     """
-    model = om.model
-    anchors = om.options("anchor")
-    kinds = {a.name: a.kind for a in model.agents}
-    if len(anchors) != 1 or sum(1 for k in kinds.values() if k == "human") != 1:
+    time_limit = RAMP_TIME_LIMIT if time_limit is None else time_limit
+    humans = [a.name for a in om.model.agents if a.kind == "human"]
+    if len(humans) != 1 or len(om.options("anchor")) != 1:
         return 0.0
+    human = humans[0]
+    kinds = {a.name: a.kind for a in om.model.agents}
     spot: dict[str, float] = defaultdict(float)
-    for op in model.operations:
+    for op in om.model.operations:
         meaning = om.op(op.id)
         if meaning.where != "build_spot" or meaning.kind in ("transfer", "move"):
             continue
         if op.guard or any(kinds.get(a, a) != "human" for o in op.options for a in o.agents):
             return 0.0  # spot work that may not happen, or not by the human alone
         spot[om.unit(meaning.element)] += min(o.seconds for o in op.options)
-    idle = 0.0
-    for work in sorted(set(spot.values())):
-        s = solve(
-            replace(model, objectives=(WorkDone("human", work),), known_lower_bound=0.0),
-            time_limit=time_limit,
-            explain=False,
-        )
-        proven = s.objectives[0].bound if s.objectives else None
-        if proven is not None:
-            idle = max(idle, proven - work)
-    return idle
+    return max(
+        (_idle_bound(om.model, human, work, time_limit) for work in sorted(set(spot.values()))),
+        default=0.0,
+    )
+
+
+def _idle_bound(model: SchedulingModel, agent: str, work: float, time_limit: float) -> float:
+    """CP-SAT's proven bound on ``agent``'s idle time before it has done ``work``."""
+    s = solve(
+        replace(model, objectives=(IdleBefore(agent, work),), known_lower_bound=0.0),
+        time_limit=time_limit,
+        explain=False,
+    )
+    return s.objectives[0].bound if s.objectives and s.objectives[0].bound is not None else 0.0
 
 
 def robot_load_bound(om: OperationsModel) -> float:

@@ -15,8 +15,8 @@ Two ways, chosen by the number of recipes (``docs/outputs.md``):
   allows are removed first (the unary rules become domains); a recipe of the whole
   model that the rules reject is cut with clingo's core; the next plans exclude every
   recipe of the strategies already found. ``time_limit`` is per plan there, shared by
-  the searches (``ORDER_SHARE``, ``SCHEDULE_SHARE``, ``POLISH_SHARE``, ``OWN_SHARE``,
-  the rest).
+  the searches (``ORDER_SHARE``, ``SCHEDULE_SHARE``, ``POLISH_SHARE``,
+  ``WINDOW_SHARE``, ``OWN_SHARE``, the rest).
 """
 
 from __future__ import annotations
@@ -40,7 +40,16 @@ from asp.recipes import (
 from asp.sequence import Order
 from asp.strategies import act, automorphisms, strategy_id
 from asp.task import Task
-from cpsat import Forbidden, Guard, Schedule, SchedulingModel, SolveStatus, solve, validate
+from cpsat import (
+    Forbidden,
+    Guard,
+    Schedule,
+    SchedulingModel,
+    SolveStatus,
+    improve_windows,
+    solve,
+    validate,
+)
 from tmp.operations import (
     OperationsModel,
     build_operations,
@@ -72,16 +81,15 @@ ORDER_CONFLICTS_PER_SECOND = 20_000
 budget (reproducible) or at the share's wall clock, whichever comes first (about
 30 000 conflicts a second on the console)."""
 
-SCHEDULE_SHARE = 0.3
-"""float: The share for scheduling the recipe found in an order: two thirds for a
-better order and schedule by greedy schemes (GREEDY_PER_SECOND), a third for CP-SAT
-in the best order."""
+SCHEDULE_SHARE = 0.2
+"""float: The share for scheduling the recipe found in an order: a better order and
+schedule by greedy schemes (GREEDY_PER_SECOND)."""
 
 POLISH_SHARE = 0.25
 """float: The share for the local search over the greedy scheme's priorities from the
-best greedy schedule (:func:`tmp.sequence.polish`), POLISH_PER_SECOND trials a second;
-before CP-SAT in the best order. On the console it is what closes the one-second
-slivers of idle before the holds, which CP-SAT does not do in this time."""
+best greedy schedule (:func:`tmp.sequence.polish`), POLISH_PER_SECOND trials a second.
+On the console it is what closes most one-second slivers of idle before the holds,
+which CP-SAT on the whole recipe does not do in this time."""
 
 POLISH_PER_SECOND = 80
 """int: Trial schedules of that local search per second of its share, a count so that
@@ -90,7 +98,13 @@ outrun the share itself; the cap behind it is the share's end on the clock, whic
 carries over what the order search and the greedy schemes left: on the console's 60 s
 plan, 1200 trials take 14.2 s with 20.0 s left to the cap when they start."""
 
-OWN_SHARE = 0.2
+WINDOW_SHARE = 0.2
+"""float: The share for CP-SAT on time windows of the best schedule, in the best order
+(:func:`cpsat.improve_windows`, in deterministic seconds, so reproducible; the share's
+end on the clock is a cap behind it): it closes slivers the local search leaves, a
+window at a time."""
+
+OWN_SHARE = 0.15
 """float: The share for the recipe's own model (anchor and order free), hinted with the
 best schedule so far. The rest goes to the whole model (hosts and anchor free), hinted
 with the best. The plan's time limit is also a cap on its wall-clock time (a search it
@@ -662,7 +676,8 @@ def _rank_chosen(
         )
         whole = solve(
             model,
-            time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE - POLISH_SHARE - OWN_SHARE) * time_limit,
+            time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE - POLISH_SHARE - WINDOW_SHARE - OWN_SHARE)
+            * time_limit,
             workers=workers,
             seed=seed,
             deterministic=deterministic,
@@ -778,42 +793,56 @@ def _recipe_schedules(
 ) -> tuple[tuple[str, ...], list[tuple[OperationsModel, Schedule]], float]:
     """A recipe scheduled from a placement order, from ``clock`` + ORDER_SHARE of
     ``time_limit``: the anchor sweep (:func:`_best_anchor`), greedy schemes over orders
-    and priorities from the anchor it keeps (two thirds of SCHEDULE_SHARE), the local
-    search over the greedy scheme's priorities from the best (POLISH_SHARE), CP-SAT in
-    the best order (the last third of SCHEDULE_SHARE), then CP-SAT on the recipe's own
+    and priorities from the anchor it keeps (SCHEDULE_SHARE), the local search over the
+    greedy scheme's priorities from the best (POLISH_SHARE), CP-SAT on time windows of
+    that schedule in the best order (WINDOW_SHARE), then CP-SAT on the recipe's own
     model ``own`` (with its bound, :func:`_with_bound`), the anchor and the order free,
-    hinted with the best (``own_share``). Returns the order, the schedules found with their models, each
-    checked by the validator, and the best bound proven for the recipe (its own
-    model's, or the recipe bound)."""
-    greedy_until = clock + (ORDER_SHARE + SCHEDULE_SHARE * 2 / 3) * time_limit
-    tries = round(GREEDY_PER_SECOND * SCHEDULE_SHARE * 2 / 3 * time_limit)
+    hinted with the best (``own_share``). Returns the order, the schedules found with
+    their models, each checked by the validator, and the best bound proven for the
+    recipe (its own model's, or the recipe bound)."""
+    greedy_until = clock + (ORDER_SHARE + SCHEDULE_SHARE) * time_limit
+    tries = round(GREEDY_PER_SECOND * SCHEDULE_SHARE * time_limit)
     anchored, order, swept, spent = _best_anchor(
         task, design, scene, recipe, order, time_limit, tries // 2, seed, greedy_until
     )
     placed, ordered, start = best_order(
         anchored, order.order, max(0, tries - spent), seed, greedy_until, swept
     )
+    ordered = _with_bound(ordered)
+    found: list[tuple[OperationsModel, Schedule]] = []
     if start is not None:
-        polish_until = clock + (ORDER_SHARE + SCHEDULE_SHARE * 2 / 3 + POLISH_SHARE) * time_limit
+        polish_until = clock + (ORDER_SHARE + SCHEDULE_SHARE + POLISH_SHARE) * time_limit
         trials = round(POLISH_PER_SECOND * POLISH_SHARE * time_limit)
         start = polish(ordered, placed, start, trials, seed, polish_until)
-    ordered = _with_bound(ordered)
-    third = SCHEDULE_SHARE * time_limit / 3
-    fixed = solve(
-        ordered.model,
-        time_limit=third,
-        workers=workers,
-        seed=seed,
-        deterministic=deterministic,
-        hint=start,
-        explain=False,
-        wall_limit=third,
-    )
-    found = [(ordered, s) for s in (start, fixed) if s is not None and s.status.has_solution]
+        windows = improve_windows(
+            ordered.model,
+            start,
+            time_limit=WINDOW_SHARE * time_limit,
+            deadline=polish_until + WINDOW_SHARE * time_limit,
+            seed=seed,
+            workers=workers,
+        )
+        found.append((ordered, windows.schedule))
+    else:
+        # No greedy schedule in this order: CP-SAT alone, in the windows' time.
+        fixed = solve(
+            ordered.model,
+            time_limit=WINDOW_SHARE * time_limit,
+            workers=workers,
+            seed=seed,
+            deterministic=deterministic,
+            explain=False,
+            wall_limit=WINDOW_SHARE * time_limit,
+        )
+        if fixed.status.has_solution:
+            found.append((ordered, fixed))
     bound = own.model.known_lower_bound
     if found and own_share > 0:
-        best = min((s for _om, s in found), key=lambda s: s.makespan or math.inf)
-        wall = clock + (ORDER_SHARE + SCHEDULE_SHARE + POLISH_SHARE + own_share) * time_limit
+        best = found[0][1]
+        wall = (
+            clock
+            + (ORDER_SHARE + SCHEDULE_SHARE + POLISH_SHARE + WINDOW_SHARE + own_share) * time_limit
+        )
         free = solve(
             own.model,
             time_limit=own_share * time_limit,
@@ -934,7 +963,7 @@ def schedule_by_order(
         order,
         clock,
         time_limit,
-        1 - ORDER_SHARE - SCHEDULE_SHARE - POLISH_SHARE - CHECK_SHARE,
+        1 - ORDER_SHARE - SCHEDULE_SHARE - POLISH_SHARE - WINDOW_SHARE - CHECK_SHARE,
         workers,
         seed,
         deterministic,

@@ -1,5 +1,5 @@
 """Symmetry checks and start orders: a renaming is accepted only when the model maps
-onto itself, and breaking a real symmetry keeps the optimum. And the WorkDone objective
+onto itself, and breaking a real symmetry keeps the optimum. And the IdleBefore objective
 that the ramp-up bound uses."""
 
 from __future__ import annotations
@@ -14,13 +14,13 @@ from hypothesis import strategies as st
 from cpsat import (
     Agent,
     AgentOption,
+    IdleBefore,
     ModelError,
     Operation,
     Precedence,
     SchedulingModel,
     SolveStatus,
     StartOrder,
-    WorkDone,
     is_symmetry,
     solve,
     validate,
@@ -96,13 +96,16 @@ def test_breaking_symmetries_keeps_the_optimum(pairs: list[tuple[int, int]]) -> 
     assert validate(broken, s) == []
 
 
-def test_work_done_is_the_earliest_time_that_much_work_is_done() -> None:
-    """Job 0: robot 2 s then human 3 s; job 1: robot 1 s then human 5 s. The human has
-    done 3 s of work at 5 s at the earliest (job 0 first), 8 s at 9 s (job 1 first)."""
+def test_idle_before_is_the_idle_time_before_that_much_work_is_done() -> None:
+    """Job 0: robot 2 s then human 3 s; job 1: robot 1 s then human 5 s. With job 1
+    first the human starts at 1 s and never idles again: 1 s of idle before 2, 3 or
+    8 s of work, and none before 0 s. The earliest time by which 2 s are done is 5 s
+    (job 0 first, idle 2 s), and 5 - 2 = 3 s would overstate the idle that every
+    schedule has: the objective is the idle itself."""
     model = _jobs([(2, 3), (1, 5)])
-    for seconds, expected in ((3, 5.0), (8, 9.0)):
-        s = solve(replace(model, objectives=(WorkDone("human", seconds),)), time_limit=5)
+    for seconds, expected in ((0, 0.0), (2, 1.0), (3, 1.0), (8, 1.0)):
+        s = solve(replace(model, objectives=(IdleBefore("ann", seconds),)), time_limit=5)
         assert s.status is SolveStatus.OPTIMAL
         assert s.objectives[0].value == s.objectives[0].bound == expected
-    with pytest.raises(ModelError):
-        replace(model, objectives=(WorkDone("alien", 1),)).check()
+    with pytest.raises(ModelError, match="no agent named"):
+        replace(model, objectives=(IdleBefore("human", 1),)).check()
