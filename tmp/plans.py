@@ -100,9 +100,10 @@ plan, 1200 trials take 14.2 s with 20.0 s left to the cap when they start."""
 
 WINDOW_SHARE = 0.2
 """float: The share for CP-SAT on time windows of the best schedule, in the best order
-(:func:`cpsat.improve_windows`, in deterministic seconds, so reproducible; the share's
-end on the clock is a cap behind it): it closes slivers the local search leaves, a
-window at a time."""
+(:func:`cpsat.improve_windows`, in deterministic seconds, so reproducible; the end of
+the next share on the clock is a cap behind it, since building each window's model
+adds wall time that the budget does not count): it closes slivers the local search
+leaves, a window at a time."""
 
 OWN_SHARE = 0.15
 """float: The share for the recipe's own model (anchor and order free), hinted with the
@@ -818,7 +819,8 @@ def _recipe_schedules(
             ordered.model,
             start,
             time_limit=WINDOW_SHARE * time_limit,
-            deadline=polish_until + WINDOW_SHARE * time_limit,
+            # A backstop: what the own model's stage would have, after the share.
+            deadline=polish_until + (WINDOW_SHARE + own_share) * time_limit,
             seed=seed,
             workers=workers,
         )
