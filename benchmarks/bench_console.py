@@ -259,6 +259,8 @@ def main() -> None:
     ap.add_argument("--no-layout", action="store_true", help="what-if: no mating rules")
     ap.add_argument("--uniform", type=int, default=100, help="uniformly random recipes")
     args = ap.parse_args()
+    if args.jobs < 1:
+        ap.error(f"--jobs must be at least 1, not {args.jobs}")
     task = load_task(ROOT / "tasks" / f"{args.task}.yaml")
     design = derive_designs(task).designs[0]
     if args.no_layout:

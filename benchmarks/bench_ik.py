@@ -77,7 +77,9 @@ class Tally:
             "p95_ms": ms[min(n - 1, int(0.95 * n))] if ms else 0.0,
             "numeric_queries": len(self.numeric_times),
             "numeric_ok": self.numeric_ok,
-            "numeric_mean_ms": statistics.fmean(self.numeric_times) * 1000 if self.numeric_times else 0.0,
+            "numeric_mean_ms": statistics.fmean(self.numeric_times) * 1000
+            if self.numeric_times
+            else 0.0,
         }
 
 
@@ -90,14 +92,23 @@ def timed(fn: Callable[[], object], repeat: int) -> tuple[object, float]:
     return out, best
 
 
-def reach_all(sim: Simulation, tally: Tally, world_from_component: np.ndarray, candidates: tuple[Grasp, ...],
-              repeat: int, numeric: bool, ignore: tuple[str, ...] = ()) -> tuple[Grasp, tuple[float, ...]] | None:
+def reach_all(
+    sim: Simulation,
+    tally: Tally,
+    world_from_component: np.ndarray,
+    candidates: tuple[Grasp, ...],
+    repeat: int,
+    numeric: bool,
+    ignore: tuple[str, ...] = (),
+) -> tuple[Grasp, tuple[float, ...]] | None:
     """Query every candidate grasp of one pose; return the first that works."""
     tally.poses += 1
     found = None
     for g in candidates:
         target = world_from_component @ g.matrix
-        result, dt = timed(lambda t=target, g=g: sim.ik(t, ignore=ignore, opening=g.opening), repeat)
+        result, dt = timed(
+            lambda t=target, g=g: sim.ik(t, ignore=ignore, opening=g.opening), repeat
+        )
         tally.times.append(dt)
         if result.ok:  # type: ignore[attr-defined]
             tally.ok += 1
@@ -108,7 +119,9 @@ def reach_all(sim: Simulation, tally: Tally, world_from_component: np.ndarray, c
         if numeric:
             target = world_from_component @ found[0].matrix
             t0 = time.perf_counter()
-            r = sim.ik_numeric(target, ignore=ignore, opening=found[0].opening, rng=np.random.default_rng(0))
+            r = sim.ik_numeric(
+                target, ignore=ignore, opening=found[0].opening, rng=np.random.default_rng(0)
+            )
             tally.numeric_times.append(time.perf_counter() - t0)
             tally.numeric_ok += int(r.ok)
     return found
@@ -121,7 +134,15 @@ def bench_object(cell: Workcell, name: str, repeat: int, numeric: bool) -> dict[
     with Simulation(cell) as sim:
         sim.add_storage(layout)
         for slot in layout.slots:
-            reach_all(sim, tallies["storage"], slot.matrix, (slot.grasp,), repeat, numeric, (slot.part.name,))
+            reach_all(
+                sim,
+                tallies["storage"],
+                slot.matrix,
+                (slot.grasp,),
+                repeat,
+                numeric,
+                (slot.part.name,),
+            )
         shapes = {p.spec.shape: p.spec for p in obj.parts}
         for spot in cell.build_spots:
             for shape in ("dowel", "panel"):
@@ -178,19 +199,27 @@ def pure_ik_time(n: int = 2000) -> float:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="time each query N times, keep the best")
-    ap.add_argument("--numeric", action="store_true", help="also run pybullet's numeric IK per pose")
+    ap.add_argument(
+        "--numeric", action="store_true", help="also run pybullet's numeric IK per pose"
+    )
     ap.add_argument("--json", type=Path, help="write the figures to this file")
     args = ap.parse_args(argv)
     cell = load_workcell()
     flange = flange_check()
     print(f"flange at q = 0, DH base frame: expected {EXPECTED_FLANGE}")
-    print(f"  DH model  {tuple(round(v, 6) for v in flange['dh'])}  error {flange['dh_error_m']:.1e} m")
-    print(f"  pybullet  {tuple(round(v, 6) for v in flange['pybullet'])}  error {flange['pybullet_error_m']:.1e} m")
+    print(
+        f"  DH model  {tuple(round(v, 6) for v in flange['dh'])}  error {flange['dh_error_m']:.1e} m"
+    )
+    print(
+        f"  pybullet  {tuple(round(v, 6) for v in flange['pybullet'])}  error {flange['pybullet_error_m']:.1e} m"
+    )
     pure = pure_ik_time()
     print(f"analytic IK alone (up to 8 solutions, residuals checked): {pure * 1e6:.0f} us per call")
     rows = []
-    header = (f"{'object':7s} {'category':14s} {'poses':>5s} {'reached':>7s} {'queries':>7s} {'IK ok':>7s} "
-              f"{'mean ms':>8s} {'median':>7s} {'p95':>7s}")
+    header = (
+        f"{'object':7s} {'category':14s} {'poses':>5s} {'reached':>7s} {'queries':>7s} {'IK ok':>7s} "
+        f"{'mean ms':>8s} {'median':>7s} {'p95':>7s}"
+    )
     print(header)
     for name in ("table", "shelf"):
         tallies = bench_object(cell, name, args.repeat, args.numeric)
@@ -205,15 +234,21 @@ def main(argv: list[str] | None = None) -> int:
         for cat, t in [*tallies.items(), ("all", total)]:
             row = {"object": name, **t.row(cat)}
             rows.append(row)
-            print(f"{name:7s} {cat:14s} {row['poses']:5d} {row['reached']:7d} {row['queries']:7d} "
-                  f"{100 * row['ik_success']:6.1f}% {row['mean_ms']:8.2f} {row['median_ms']:7.2f} "
-                  f"{row['p95_ms']:7.2f}")
+            print(
+                f"{name:7s} {cat:14s} {row['poses']:5d} {row['reached']:7d} {row['queries']:7d} "
+                f"{100 * row['ik_success']:6.1f}% {row['mean_ms']:8.2f} {row['median_ms']:7.2f} "
+                f"{row['p95_ms']:7.2f}"
+            )
             if args.numeric and row["numeric_queries"]:
-                print(f"{'':7s} {'  numeric':14s} {'':5s} {'':7s} {row['numeric_queries']:7d} "
-                      f"{100 * row['numeric_ok'] / row['numeric_queries']:6.1f}% {row['numeric_mean_ms']:8.2f}")
+                print(
+                    f"{'':7s} {'  numeric':14s} {'':5s} {'':7s} {row['numeric_queries']:7d} "
+                    f"{100 * row['numeric_ok'] / row['numeric_queries']:6.1f}% {row['numeric_mean_ms']:8.2f}"
+                )
     if args.json:
         with contextlib.suppress(KeyboardInterrupt):
-            atomic_write_json(args.json, {"flange": flange, "analytic_ik_us": pure * 1e6, "rows": rows})
+            atomic_write_json(
+                args.json, {"flange": flange, "analytic_ik_us": pure * 1e6, "rows": rows}
+            )
     return 0
 
 
