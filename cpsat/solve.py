@@ -169,6 +169,37 @@ def solve(
     builder = Builder(model)
     if hint is not None and hint.status.has_solution:
         _hint_schedule(builder, hint)
+    return _run(
+        model,
+        builder,
+        clock,
+        time_limit,
+        workers,
+        seed,
+        deterministic,
+        wall_limit,
+        log=log,
+        export=export,
+        explain=explain,
+    )
+
+
+def _run(
+    model: SchedulingModel,
+    builder: Builder,
+    clock: float,
+    time_limit: float,
+    workers: int,
+    seed: int,
+    deterministic: bool,
+    wall_limit: float | None,
+    *,
+    log: bool = False,
+    export: str | os.PathLike[str] | None = None,
+    explain: bool = False,
+) -> Schedule:
+    """Solve a built model within the budget and assemble the schedule; ``clock`` is
+    when the call began (building counts against ``wall_limit``)."""
     budget = _Budget(time_limit, workers, deterministic, wall_limit, time.perf_counter() - clock)
     outcome = _lexicographic(builder, budget, workers, seed, log, export)
     conflict: tuple[Item, ...] = ()
@@ -239,18 +270,7 @@ def reschedule_window(
             cp.add(alt.present == int((done.option, done.agents) == (alt.option, alt.agents)))
         at = to_ticks(done.start) // grain
         cp.add(op.start == (at if done.start < start else at + shift))
-    budget = _Budget(time_limit, workers, deterministic, wall_limit, time.perf_counter() - clock)
-    outcome = _lexicographic(builder, budget, workers, seed, False, None)
-    result = _schedule(
-        model,
-        outcome,
-        (),
-        wall_time=time.perf_counter() - clock,
-        deterministic_time=budget.used_deterministic,
-        seed=seed,
-        workers=workers,
-        time_limit=time_limit,
-    )
+    result = _run(model, builder, clock, time_limit, workers, seed, deterministic, wall_limit)
     if result.makespan is None or (
         schedule.makespan is not None and result.makespan > schedule.makespan
     ):
