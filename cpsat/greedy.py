@@ -23,7 +23,7 @@ import math
 import random
 import time
 from collections import defaultdict
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 
 from cpsat.model import Guard, SchedulingModel
 from cpsat.schedule import ObjectiveResult, Schedule, ScheduledOperation, ScheduledSpan, SolveStatus
@@ -138,29 +138,36 @@ def improve_priorities(
     return best
 
 
-def busiest_agent(s: Schedule) -> str | None:
-    """The agent with the most work in ``s`` (the first by name among equals), None
-    when nothing is scheduled: its idle gaps are where a shorter schedule is found."""
+def busiest_ops(s: Schedule) -> list[ScheduledOperation]:
+    """The operations, by start, of the agent with the most work in ``s`` (the first
+    by name among equals; none when nothing is scheduled): its idle gaps are where a
+    shorter schedule is found."""
     busy: dict[str, float] = defaultdict(float)
     for op in s.operations:
         for a in op.agents:
             busy[a] += op.end - op.start
-    return max(sorted(busy), key=busy.__getitem__) if busy else None
+    if not busy:
+        return []
+    agent = max(sorted(busy), key=busy.__getitem__)
+    return sorted((op for op in s.operations if agent in op.agents), key=lambda o: o.start)
+
+
+def gap_ends(ops: Sequence[ScheduledOperation]) -> list[tuple[int, float]]:
+    """The idle gaps of one agent before its operations ``ops`` (by start): for each,
+    the index of the operation that ends it and the time it begins."""
+    gaps, free = [], 0.0
+    for i, op in enumerate(ops):
+        if op.start > free + 1e-9:
+            gaps.append((i, free))
+        free = max(free, op.end)
+    return gaps
 
 
 def _gaps(s: Schedule) -> list[tuple[int, list[ScheduledOperation]]]:
     """The idle gaps of the agent with the most work in ``s``: (index of the operation
     that ends the gap, that agent's operations by start)."""
-    agent = busiest_agent(s)
-    if agent is None:
-        return []
-    ops = sorted((op for op in s.operations if agent in op.agents), key=lambda o: o.start)
-    gaps, free = [], 0.0
-    for i, op in enumerate(ops):
-        if op.start > free + 1e-9:
-            gaps.append((i, ops))
-        free = max(free, op.end)
-    return gaps
+    ops = busiest_ops(s)
+    return [(i, ops) for i, _ in gap_ends(ops)]
 
 
 def _pull(

@@ -17,7 +17,7 @@ import math
 import time
 from dataclasses import dataclass
 
-from cpsat.greedy import busiest_agent
+from cpsat.greedy import busiest_ops, gap_ends
 from cpsat.model import SchedulingModel
 from cpsat.schedule import Schedule, SolveStatus
 from cpsat.solve import DEFAULT_SEED, DETERMINISTIC_UNITS_PER_SECOND, reschedule_window
@@ -63,7 +63,7 @@ def improve_windows(
     """Shorten ``schedule`` (of ``model``) by re-solving time windows (module docstring).
 
     Each window is centred on the start of an idle gap of the busiest agent
-    (:func:`cpsat.greedy.busiest_agent`), so that work from before and after the gap
+    (:func:`cpsat.greedy.busiest_ops`), so that work from before and after the gap
     can move into it. Sweeps take the gaps in time order, starting with windows of
     about OPS_PER_WINDOW operations, and widen them by GROWTH after a sweep without
     gain, until a window spans the whole schedule. The search stops there, when the
@@ -121,14 +121,11 @@ def improve_windows(
 def idle_gaps(s: Schedule) -> list[tuple[float, float]]:
     """The idle gaps, (start, end) in time order, of the agent with the most work in
     ``s`` between 0 and the makespan, the one after its last operation included."""
-    agent = busiest_agent(s)
-    if agent is None or s.makespan is None:
+    ops = busiest_ops(s)
+    if not ops or s.makespan is None:
         return []
-    gaps, free = [], 0.0
-    for op in sorted((op for op in s.operations if agent in op.agents), key=lambda o: o.start):
-        if op.start > free + 1e-9:
-            gaps.append((free, op.start))
-        free = max(free, op.end)
-    if s.makespan > free + 1e-9:
-        gaps.append((free, s.makespan))
+    gaps = [(free, ops[i].start) for i, free in gap_ends(ops)]
+    last = max(op.end for op in ops)
+    if s.makespan > last + 1e-9:
+        gaps.append((last, s.makespan))
     return gaps

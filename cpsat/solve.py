@@ -543,7 +543,7 @@ class _Solution:
                     done += op.end - op.start
                     if done >= need:
                         return op.end - done
-            return 0
+            return 0  # nothing to do (a solution always reaches ``need``)
         raise TypeError(f"not an objective: {objective!r}")
 
 

@@ -1140,7 +1140,7 @@ operation that reaches the work overshoots it): on the table's recipe r69202cbd9
 the top as anchor, CP-SAT proves 20 s of idle before 24 s of work in 4.4 s, none in 1 s."""
 
 
-def ramp_up_idle(om: OperationsModel, time_limit: float | None = None) -> float:
+def ramp_up_idle(om: OperationsModel, time_limit: float = RAMP_TIME_LIMIT) -> float:
     """A proven idle time of the one human before the build spots' work is done; 0 if
     none is proven or the model is not of that shape.
 
@@ -1148,10 +1148,9 @@ def ramp_up_idle(om: OperationsModel, time_limit: float | None = None) -> float:
     has done W seconds of work (cpsat.IdleBefore), for W the spot work of each element.
     Every element's spot work precedes its move, so this idle comes before the last
     move, during which human_idle_bound counts the human idle too: the two add up. The
-    solves are short (``time_limit`` each, RAMP_TIME_LIMIT by default); what they prove
+    solves are short (``time_limit`` each); what they prove
     (CP-SAT's bound, not a schedule found) is what counts.
     """
-    time_limit = RAMP_TIME_LIMIT if time_limit is None else time_limit
     humans = [a.name for a in om.model.agents if a.kind == "human"]
     if len(humans) != 1 or len(om.options("anchor")) != 1:
         return 0.0
