@@ -11,6 +11,7 @@ from cpsat.errors import ParameterError as ParameterError
 from cpsat.gantt import plot_gantt as plot_gantt
 from cpsat.gantt import save_gantt as save_gantt
 from cpsat.lns import WindowSearch as WindowSearch
+from cpsat.lns import deferred as deferred
 from cpsat.lns import improve_windows as improve_windows
 from cpsat.model import AfterOneOf as AfterOneOf
 from cpsat.model import Agent as Agent
@@ -39,6 +40,7 @@ from cpsat.solve import DEFAULT_SEED as DEFAULT_SEED
 from cpsat.solve import DEFAULT_TIME_LIMIT as DEFAULT_TIME_LIMIT
 from cpsat.solve import DEFAULT_WORKERS as DEFAULT_WORKERS
 from cpsat.solve import reschedule_window as reschedule_window
+from cpsat.solve import retime as retime
 from cpsat.solve import solve as solve
 from cpsat.symmetry import is_symmetry as is_symmetry
 from cpsat.symmetry import maps_onto as maps_onto

@@ -138,17 +138,22 @@ def improve_priorities(
     return best
 
 
-def busiest_ops(s: Schedule) -> list[ScheduledOperation]:
-    """The operations, by start, of the agent with the most work in ``s`` (the first
-    by name among equals; none when nothing is scheduled): its idle gaps are where a
-    shorter schedule is found."""
+def busiest_agent(s: Schedule) -> str | None:
+    """The agent with the most work in ``s`` (the first by name among equals; None when
+    nothing is scheduled): its idle gaps are where a shorter schedule is found."""
     busy: dict[str, float] = defaultdict(float)
     for op in s.operations:
         for a in op.agents:
             busy[a] += op.end - op.start
-    if not busy:
+    return max(sorted(busy), key=busy.__getitem__) if busy else None
+
+
+def busiest_ops(s: Schedule) -> list[ScheduledOperation]:
+    """The operations, by start, of :func:`busiest_agent` (none when nothing is
+    scheduled)."""
+    agent = busiest_agent(s)
+    if agent is None:
         return []
-    agent = max(sorted(busy), key=busy.__getitem__)
     return sorted((op for op in s.operations if agent in op.agents), key=lambda o: o.start)
 
 

@@ -9,6 +9,21 @@ the window allows. :func:`improve_windows` aims windows at the idle gaps of the 
 with the most work, where a shorter schedule has to come from, keeping each
 improvement; after a sweep over the gaps that finds none it widens the windows, since
 a gap that one window cannot close may need more operations moved.
+
+Some gaps no window closes, however wide: a one-second sliver before a joint
+operation, when the work that must cover the move before it comes in threes. The
+console's 1371 s schedules end with eight dowels, each built (3 + 3 + 6 s) while the
+one before it moves (10 s) and then held: the human's work during each move ends at
+the hold, so it must be 12 s, and a build split across two moves leaves 9 s for one
+of them. Closing the sliver takes delaying one short operation in every build back to
+where there is slack, 300 s earlier: a change of order, not of times, that CP-SAT
+did not find in 15 minutes with the 115 operations after 900 s free and the makespan
+capped at 1370 s. So a sweep of windows
+that gains nothing is followed by a sweep of *deferrals* (:func:`deferred`): the
+busiest agent's last few operations of one kind before a gap each move, in its
+order, to just before the first later operation of its that must follow them, and
+:func:`cpsat.retime` looks for a shorter schedule in the new order (every agent's
+order fixed: a tenth of a second's work).
 """
 
 from __future__ import annotations
@@ -17,10 +32,10 @@ import math
 import time
 from dataclasses import dataclass
 
-from cpsat.greedy import busiest_ops, gap_ends
+from cpsat.greedy import busiest_agent, busiest_ops, gap_ends
 from cpsat.model import SchedulingModel
 from cpsat.schedule import Schedule, SolveStatus
-from cpsat.solve import DEFAULT_SEED, DETERMINISTIC_UNITS_PER_SECOND, reschedule_window
+from cpsat.solve import DEFAULT_SEED, DETERMINISTIC_UNITS_PER_SECOND, reschedule_window, retime
 
 OPS_PER_WINDOW = 20
 """int: Operations in the first windows of a sweep, on average: CP-SAT solves such a
@@ -36,6 +51,21 @@ average (at least MIN_WINDOW_SECONDS)."""
 MIN_WINDOW_SECONDS = 1.0
 """float: The least time limit of one window's solve; less is left: the search ends."""
 
+SOLVE_SECONDS_PER_OP = 0.001
+"""float: What a window or a re-timing costs of the budget beyond its deterministic
+time, per operation of the model, in seconds. CP-SAT's presolve takes wall time that
+its deterministic count hardly sees: on the console (385 operations) a window counts
+0.77 s and takes 1.1 s, a re-timing that presolve finds infeasible counts nothing and
+takes 0.12 s. Charging by size keeps the budget near the clock, and reproducible."""
+
+RETIME_SECONDS = 2.0
+"""float: The time limit of one deferral's :func:`cpsat.retime`, which looks only for
+a shorter schedule (the console's find one, or that there is none, in 0.1 to 0.4 s)."""
+
+DEFER_COUNTS = (1, 2, 3, 4, 6, 8, 11, 16, 23, 32)
+"""tuple[int, ...]: How many operations of one kind a deferral moves: the last that
+many before a gap (the console's slivers that no window closes needed 4 to 16)."""
+
 
 @dataclass(frozen=True)
 class WindowSearch:
@@ -43,9 +73,9 @@ class WindowSearch:
 
     schedule: Schedule
     windows: int
-    """Windows solved."""
+    """Neighbourhoods solved: windows and deferrals."""
     improved: int
-    """Windows that shortened the schedule."""
+    """Neighbourhoods that shortened the schedule."""
     width: float
     """The width of the last sweep's windows, in seconds."""
 
@@ -69,10 +99,15 @@ def improve_windows(
     gain, until a window spans the whole schedule. The search stops there, when the
     makespan meets the model's bound (status OPTIMAL) or the busiest agent never idles,
     when the solves have used ``time_limit`` seconds in all (deterministic time, as in
-    :func:`cpsat.solve`), after ``windows`` solves, or at ``deadline`` on
+    :func:`cpsat.solve`, and SOLVE_SECONDS_PER_OP per operation for each), after ``windows`` solves, or at ``deadline`` on
     :func:`time.perf_counter` (a backstop; a run it stops is not reproducible). None:
     no such limit. Each solve is deterministic, with a time limit of SECONDS_PER_OP per
     operation the window holds on average, or what is left of ``time_limit``.
+
+    A sweep of windows without gain is followed, unless the schedule is the one the
+    last such sweep had, by a sweep of deferrals (module docstring): for each gap,
+    each kind of operation, and each count of DEFER_COUNTS; each re-timed (:func:`cpsat.retime`, RETIME_SECONDS) and counted
+    as a solve. The first that shortens the schedule ends it, and windows start again.
     """
     best = schedule
     solved = improved = 0
@@ -80,6 +115,7 @@ def improve_windows(
     if not best.status.has_solution or not best.makespan or not best.operations:
         return WindowSearch(best, 0, 0, 0.0)
     width = best.makespan * min(1.0, OPS_PER_WINDOW / len(best.operations))
+    deferred_from: Schedule | None = None  # the schedule the last deferral sweep had
     while True:
         gained = False
         k = 0  # the gap of the sweep: an improvement may close it, so k stays then
@@ -104,7 +140,7 @@ def improve_windows(
                 wall_limit=wall if math.isfinite(wall) else None,
             )
             solved += 1
-            left -= new.deterministic_time / DETERMINISTIC_UNITS_PER_SECOND
+            left -= _cost(model, new)
             if new.makespan is not None and new.makespan < (best.makespan or 0.0) - 1e-9:
                 best, gained = new, True
                 improved += 1
@@ -112,10 +148,120 @@ def improve_windows(
                 best = new if new.status is SolveStatus.OPTIMAL else best
                 k += 1
         done = best.status is SolveStatus.OPTIMAL or not idle_gaps(best)
+        if not done and not gained and best is not deferred_from:
+            deferred_from = best
+            for end, kind, count in _deferrals(model, best):
+                wall = deadline - time.perf_counter()
+                out = wall <= 0 or left < MIN_WINDOW_SECONDS
+                if out or (windows is not None and solved >= windows):
+                    return WindowSearch(best, solved, improved, width)
+                agent = busiest_agent(best)
+                assert agent is not None
+                order = deferred(model, best, agent, kind, end, count)
+                if order is None:
+                    continue
+                new = retime(
+                    model,
+                    best,
+                    {agent: order},
+                    time_limit=min(RETIME_SECONDS, left),
+                    workers=workers,
+                    seed=seed,
+                    wall_limit=wall if math.isfinite(wall) else None,
+                    shorter=True,
+                )
+                solved += 1
+                left -= _cost(model, new)
+                if new.makespan is not None and new.makespan < (best.makespan or 0.0) - 1e-9:
+                    best, gained = new, True
+                    improved += 1
+                    break
+            done = best.status is SolveStatus.OPTIMAL
         if done or (not gained and width >= (best.makespan or 0.0)):
             return WindowSearch(best, solved, improved, width)
         if not gained:
             width = min(best.makespan or 0.0, width * GROWTH)
+
+
+def _cost(model: SchedulingModel, s: Schedule) -> float:
+    """What one neighbourhood's solve ``s`` costs of the budget, in seconds: its
+    deterministic time and SOLVE_SECONDS_PER_OP per operation of ``model``."""
+    used = s.deterministic_time / DETERMINISTIC_UNITS_PER_SECOND
+    return used + SOLVE_SECONDS_PER_OP * len(model.operations)
+
+
+def deferred(
+    model: SchedulingModel, schedule: Schedule, agent: str, kind: str, end: float, count: int
+) -> list[str] | None:
+    """``agent``'s operations in ``schedule``, in order, with the last ``count`` of kind
+    ``kind`` that it does alone, that start before ``end`` and that can move, each moved
+    to just before the first later operation of the agent that a precedence of
+    ``model`` puts after it (one can move when that operation is not already next);
+    None when fewer can. The order, not the times: :func:`cpsat.retime` times it.
+
+    Examples
+    --------
+    >>> from cpsat import Agent, AgentOption, Operation, Precedence, SchedulingModel
+    >>> from cpsat.greedy import greedy_schedule
+    >>> ann = (AgentOption("ann", 1.0),)
+    >>> model = SchedulingModel(
+    ...     (Agent("ann", "human"),),
+    ...     (Operation("a", "snap", ann), Operation("b", "fasten", ann),
+    ...      Operation("c", "fasten", ann)),
+    ...     precedences=(Precedence("a", "c"),),
+    ... )
+    >>> s = greedy_schedule(model, {}, {}, "abc".index)  # a, b, c
+    >>> deferred(model, s, "ann", "snap", 3.0, 1)
+    ['b', 'a', 'c']
+    >>> deferred(model, s, "ann", "snap", 3.0, 2) is None
+    True
+    """
+    kinds = {op.id: op.kind for op in model.operations}
+    ops = sorted(
+        (o for o in schedule.operations if agent in o.agents), key=lambda o: (o.start, o.end, o.id)
+    )
+    order = [o.id for o in ops]
+    at = {o.id: o for o in ops}
+    after: dict[str, list[str]] = {}
+    for p in model.precedences:
+        if p.before in at and p.after in at:
+            after.setdefault(p.before, []).append(p.after)
+    movable = []
+    for k, o in enumerate(ops):
+        if o.agents != (agent,) or kinds.get(o.id) != kind or o.start >= end:
+            continue
+        later = [at[n] for n in after.get(o.id, ()) if at[n].start >= o.end - 1e-9]
+        if not later:
+            continue
+        then = min(later, key=lambda n: (n.start, n.end, n.id)).id
+        if order.index(then) != k + 1:
+            movable.append((o.id, then))
+    if count < 1 or len(movable) < count:
+        return None
+    for op_id, then in movable[-count:]:
+        order.remove(op_id)
+        order.insert(order.index(then), op_id)
+    return order
+
+
+def _deferrals(model: SchedulingModel, s: Schedule) -> list[tuple[float, str, int]]:
+    """The deferrals a sweep tries on ``s``: (end, kind, count) for each gap of the
+    busiest agent that has work before and after it, the latest first (where the
+    console's slivers that no window closes are); for each, the kinds of operation the
+    agent does alone before it, by name; for each, the counts of DEFER_COUNTS."""
+    kinds = {op.id: op.kind for op in model.operations}
+    agent = busiest_agent(s)
+    found = []
+    for gap_start, end in reversed(idle_gaps(s)):
+        if gap_start <= 0 or end >= (s.makespan or 0.0):
+            continue
+        there = {
+            kinds[o.id]
+            for o in s.operations
+            if o.agents == (agent,) and o.start < end and o.id in kinds
+        }
+        found += [(end, k, c) for k in sorted(there) for c in DEFER_COUNTS]
+    return found
 
 
 def idle_gaps(s: Schedule) -> list[tuple[float, float]]:

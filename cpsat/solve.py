@@ -42,15 +42,17 @@ schedule in hand.
 
 from __future__ import annotations
 
+import itertools
 import logging
 import math
 import os
 import time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 
 from ortools.sat.python import cp_model
 
-from cpsat.builder import Builder, Item
+from cpsat.builder import Builder, Item, OpVar
 from cpsat.errors import CpsatError, ParameterError
 from cpsat.model import (
     Guard,
@@ -246,31 +248,135 @@ def reschedule_window(
     ``schedule`` must be a schedule of ``model``, with a solution; the parameters are
     those of :func:`solve`, the objective the makespan alone.
     """
-    model.check()
-    _check_parameters(time_limit, workers, seed, wall_limit)
-    if not schedule.status.has_solution:
-        raise ParameterError("reschedule_window needs a schedule with a solution")
     clock = time.perf_counter()
-    model = replace(model, objectives=(Makespan(),))
-    builder = Builder(model)
-    _hint_schedule(builder, schedule)
+    builder = _neighbourhood(model, schedule, time_limit, workers, seed, wall_limit)
     cp, grain = builder.cp, builder.grain
-    chosen = dict(schedule.choices)
-    for (choice, option), var in builder.picks.items():
-        cp.add(var == int(chosen.get(choice) == option))
     shift = cp.new_int_var(-builder.horizon, 0, "window_shift")
     cp.add_hint(shift, 0)
     scheduled = {op.id: op for op in schedule.operations}
     for op_id, op in builder.ops.items():
         done = scheduled.get(op_id)
-        cp.add(op.present == int(done is not None))
         if done is None or start <= done.start < end:
             continue
-        for alt in op.alts:
-            cp.add(alt.present == int((done.option, done.agents) == (alt.option, alt.agents)))
+        _keep_way(builder, op, done)
         at = to_ticks(done.start) // grain
         cp.add(op.start == (at if done.start < start else at + shift))
-    result = _run(model, builder, clock, time_limit, workers, seed, deterministic, wall_limit)
+    result = _run(
+        builder.model, builder, clock, time_limit, workers, seed, deterministic, wall_limit
+    )
+    return _never_longer(builder, schedule, result, time_limit, workers, seed)
+
+
+def retime(
+    model: SchedulingModel,
+    schedule: Schedule,
+    sequences: Mapping[str, Sequence[str]],
+    *,
+    time_limit: float = DEFAULT_TIME_LIMIT,
+    workers: int = DEFAULT_WORKERS,
+    seed: int = DEFAULT_SEED,
+    deterministic: bool = True,
+    wall_limit: float | None = None,
+    shorter: bool = False,
+) -> Schedule:
+    """The shortest schedule that does what ``schedule`` does, in the same order for
+    each agent, except for the agents of ``sequences``, which take their operations
+    in the order given there; a large-neighbourhood step (:mod:`cpsat.lns`).
+
+    The choices and every operation's way (agents) stay as they are; the times are
+    all free. With each agent's order fixed what is left is mostly a network of
+    precedences (the zones and spans shared between agents still to decide), which
+    CP-SAT solves to optimality in 0.3 to 7 s on the console's 385 operations, where
+    the whole model takes hours: so a change of order is judged by the best schedule
+    it allows, not by a greedy placement. The
+    result is never longer than ``schedule`` and its status follows the model's own
+    bound, as for :func:`reschedule_window`; it is ``schedule`` itself when the orders
+    allow no schedule or nothing shorter is found in the budget.
+
+    ``sequences`` maps an agent to every operation of ``schedule`` that it takes
+    part in, each once. With ``shorter``, only schedules shorter than ``schedule`` are
+    sought: CP-SAT then proves in a tenth of a second that most orders allow none
+    (on the console), where finding the best one in such an order takes seconds.
+
+    Raises
+    ------
+    ParameterError
+        If a sequence names an unknown agent, or does not list that agent's operations
+        of ``schedule`` exactly once each; or as :func:`solve`.
+    """
+    clock = time.perf_counter()
+    builder = _neighbourhood(model, schedule, time_limit, workers, seed, wall_limit)
+    orders: dict[str, list[str]] = {a.name: [] for a in model.agents}
+    for done in sorted(schedule.operations, key=lambda o: (o.start, o.end, o.id)):
+        for agent in done.agents:
+            orders[agent].append(done.id)
+    for agent, sequence in sequences.items():
+        if agent not in orders:
+            raise ParameterError(f"retime: no agent {agent!r} in the model")
+        if sorted(sequence) != sorted(orders[agent]):
+            raise ParameterError(
+                f"retime: the sequence of {agent!r} must list each of its "
+                f"{len(orders[agent])} operations in the schedule once"
+            )
+        orders[agent] = list(sequence)
+    scheduled = {op.id: op for op in schedule.operations}
+    for op_id, op in builder.ops.items():
+        done = scheduled.get(op_id)
+        if done is not None:
+            _keep_way(builder, op, done)
+    for sequence in orders.values():
+        for first, then in itertools.pairwise(sequence):
+            builder.cp.add(builder.ops[first].end <= builder.ops[then].start)
+    if shorter and schedule.makespan is not None:
+        builder.cp.add(builder.makespan < -(-to_ticks(schedule.makespan) // builder.grain))
+    result = _run(
+        builder.model, builder, clock, time_limit, workers, seed, deterministic, wall_limit
+    )
+    return _never_longer(builder, schedule, result, time_limit, workers, seed)
+
+
+def _neighbourhood(
+    model: SchedulingModel,
+    schedule: Schedule,
+    time_limit: float,
+    workers: int,
+    seed: int,
+    wall_limit: float | None,
+) -> Builder:
+    """The CP-SAT model of a large-neighbourhood step around ``schedule``: the makespan
+    as the one objective, ``schedule`` as the hint, its choices fixed and every
+    operation present that it schedules, and only those."""
+    model.check()
+    _check_parameters(time_limit, workers, seed, wall_limit)
+    if not schedule.status.has_solution:
+        raise ParameterError("a neighbourhood step needs a schedule with a solution")
+    builder = Builder(replace(model, objectives=(Makespan(),)))
+    _hint_schedule(builder, schedule)
+    chosen = dict(schedule.choices)
+    for (choice, option), var in builder.picks.items():
+        builder.cp.add(var == int(chosen.get(choice) == option))
+    scheduled = {op.id for op in schedule.operations}
+    for op_id, op in builder.ops.items():
+        builder.cp.add(op.present == int(op_id in scheduled))
+    return builder
+
+
+def _keep_way(builder: Builder, op: OpVar, done: ScheduledOperation) -> None:
+    """Fix the way (option and agents) in which ``done`` was carried out."""
+    for alt in op.alts:
+        builder.cp.add(alt.present == int((done.option, done.agents) == (alt.option, alt.agents)))
+
+
+def _never_longer(
+    builder: Builder,
+    schedule: Schedule,
+    result: Schedule,
+    time_limit: float,
+    workers: int,
+    seed: int,
+) -> Schedule:
+    """``result`` of a neighbourhood step, or ``schedule`` when it is not shorter or
+    has no solution, with the model's static bound and the status it gives."""
     if result.makespan is None or (
         schedule.makespan is not None and result.makespan > schedule.makespan
     ):

@@ -16,7 +16,7 @@ Two ways, chosen by the number of recipes (``docs/outputs.md``):
   model that the rules reject is cut with clingo's core; the next plans exclude every
   recipe of the strategies already found. ``time_limit`` is per plan there, shared by
   the searches (``ORDER_SHARE``, ``SCHEDULE_SHARE``, ``POLISH_SHARE``,
-  ``WINDOW_SHARE``, ``OWN_SHARE``, the rest).
+  ``WINDOW_SHARE``, ``OWN_SHARE``, ``REFINE_SHARE``, the rest).
 """
 
 from __future__ import annotations
@@ -100,16 +100,23 @@ plan, 1200 trials take 14.2 s with 20.0 s left to the cap when they start."""
 
 WINDOW_SHARE = 0.2
 """float: The share for CP-SAT on time windows of the best schedule, in the best order
-(:func:`cpsat.improve_windows`, in deterministic seconds, so reproducible; the end of
-the next share on the clock is a cap behind it, since building each window's model
-adds wall time that the budget does not count): it closes slivers the local search
-leaves, a window at a time."""
+(:func:`cpsat.improve_windows`, in deterministic seconds and a charge per solve by
+the model's size, so reproducible; the end of the next share on the clock is a cap
+behind it): it closes slivers the local search leaves, a window or a change of order
+at a time."""
 
-OWN_SHARE = 0.15
+OWN_SHARE = 0.1
 """float: The share for the recipe's own model (anchor and order free), hinted with the
 best schedule so far. The rest goes to the whole model (hosts and anchor free), hinted
 with the best. The plan's time limit is also a cap on its wall-clock time (a search it
 stops is not reproducible)."""
+
+REFINE_SHARE = 0.05
+"""float: The share for time windows and changes of order again
+(:func:`cpsat.improve_windows`), on the best schedule after the recipe's own model,
+when it is not proven: on the console CP-SAT on the own model takes the windows'
+schedule a few seconds shorter, and its last one-second sliver is one that only a
+change of order closes."""
 
 GREEDY_PER_SECOND = 30
 """int: Greedy schedules of the recipe found (other orders, other priorities) tried per
@@ -677,7 +684,15 @@ def _rank_chosen(
         )
         whole = solve(
             model,
-            time_limit=(1 - ORDER_SHARE - SCHEDULE_SHARE - POLISH_SHARE - WINDOW_SHARE - OWN_SHARE)
+            time_limit=(
+                1
+                - ORDER_SHARE
+                - SCHEDULE_SHARE
+                - POLISH_SHARE
+                - WINDOW_SHARE
+                - OWN_SHARE
+                - REFINE_SHARE
+            )
             * time_limit,
             workers=workers,
             seed=seed,
@@ -798,9 +813,10 @@ def _recipe_schedules(
     greedy scheme's priorities from the best (POLISH_SHARE), CP-SAT on time windows of
     that schedule in the best order (WINDOW_SHARE), then CP-SAT on the recipe's own
     model ``own`` (with its bound, :func:`_with_bound`), the anchor and the order free,
-    hinted with the best (``own_share``). Returns the order, the schedules found with
-    their models, each checked by the validator, and the best bound proven for the
-    recipe (its own model's, or the recipe bound)."""
+    hinted with the best (``own_share``), then time windows and changes of order again
+    on the best of all, unless proven (REFINE_SHARE). Returns the order, the schedules
+    found with their models, each checked by the validator, and the best bound proven
+    for the recipe (its own model's, or the recipe bound)."""
     greedy_until = clock + (ORDER_SHARE + SCHEDULE_SHARE) * time_limit
     tries = round(GREEDY_PER_SECOND * SCHEDULE_SHARE * time_limit)
     anchored, order, swept, spent = _best_anchor(
@@ -839,12 +855,12 @@ def _recipe_schedules(
         if fixed.status.has_solution:
             found.append((ordered, fixed))
     bound = own.model.known_lower_bound
+    wall = (
+        clock
+        + (ORDER_SHARE + SCHEDULE_SHARE + POLISH_SHARE + WINDOW_SHARE + own_share) * time_limit
+    )
     if found and own_share > 0:
         best = found[0][1]
-        wall = (
-            clock
-            + (ORDER_SHARE + SCHEDULE_SHARE + POLISH_SHARE + WINDOW_SHARE + own_share) * time_limit
-        )
         free = solve(
             own.model,
             time_limit=own_share * time_limit,
@@ -858,6 +874,20 @@ def _recipe_schedules(
         if free.status.has_solution:
             found.append((own, free))
             bound = max(bound, free.lower_bound or 0.0)
+    if found and REFINE_SHARE > 0:
+        om, best = min(found, key=lambda o: o[1].makespan or math.inf)
+        if (best.makespan or 0.0) > bound + 1e-9:
+            refined = improve_windows(
+                om.model,
+                best,
+                time_limit=REFINE_SHARE * time_limit,
+                # A backstop: what the check share adds to the refinement's own.
+                deadline=max(wall, time.perf_counter()) + (REFINE_SHARE + CHECK_SHARE) * time_limit,
+                seed=seed,
+                workers=workers,
+            ).schedule
+            if refined.makespan is not None and refined.makespan < (best.makespan or 0.0):
+                found.append((om, refined))
     for om, s in found:
         _check(om, s)
     return placed, found, bound
@@ -965,7 +995,7 @@ def schedule_by_order(
         order,
         clock,
         time_limit,
-        1 - ORDER_SHARE - SCHEDULE_SHARE - POLISH_SHARE - WINDOW_SHARE - CHECK_SHARE,
+        1 - ORDER_SHARE - SCHEDULE_SHARE - POLISH_SHARE - WINDOW_SHARE - REFINE_SHARE - CHECK_SHARE,
         workers,
         seed,
         deterministic,
