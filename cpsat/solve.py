@@ -253,18 +253,15 @@ def reschedule_window(
     cp, grain = builder.cp, builder.grain
     shift = cp.new_int_var(-builder.horizon, 0, "window_shift")
     cp.add_hint(shift, 0)
-    scheduled = {op.id: op for op in schedule.operations}
-    for op_id, op in builder.ops.items():
-        done = scheduled.get(op_id)
-        if done is None or start <= done.start < end:
+    for op, done in _scheduled(builder, schedule):
+        if start <= done.start < end:
             continue
         _keep_way(builder, op, done)
         at = to_ticks(done.start) // grain
         cp.add(op.start == (at if done.start < start else at + shift))
-    result = _run(
-        builder.model, builder, clock, time_limit, workers, seed, deterministic, wall_limit
+    return _never_longer(
+        builder, schedule, clock, time_limit, workers, seed, deterministic, wall_limit
     )
-    return _never_longer(builder, schedule, result, time_limit, workers, seed)
 
 
 def retime(
@@ -319,20 +316,16 @@ def retime(
                 f"{len(orders[agent])} operations in the schedule once"
             )
         orders[agent] = list(sequence)
-    scheduled = {op.id: op for op in schedule.operations}
-    for op_id, op in builder.ops.items():
-        done = scheduled.get(op_id)
-        if done is not None:
-            _keep_way(builder, op, done)
+    for op, done in _scheduled(builder, schedule):
+        _keep_way(builder, op, done)
     for sequence in orders.values():
         for first, then in itertools.pairwise(sequence):
             builder.cp.add(builder.ops[first].end <= builder.ops[then].start)
     if shorter and schedule.makespan is not None:
         builder.cp.add(builder.makespan < -(-to_ticks(schedule.makespan) // builder.grain))
-    result = _run(
-        builder.model, builder, clock, time_limit, workers, seed, deterministic, wall_limit
+    return _never_longer(
+        builder, schedule, clock, time_limit, workers, seed, deterministic, wall_limit
     )
-    return _never_longer(builder, schedule, result, time_limit, workers, seed)
 
 
 def _neighbourhood(
@@ -361,6 +354,12 @@ def _neighbourhood(
     return builder
 
 
+def _scheduled(builder: Builder, schedule: Schedule) -> list[tuple[OpVar, ScheduledOperation]]:
+    """The variables of each operation that ``schedule`` schedules, with it."""
+    scheduled = {op.id: op for op in schedule.operations}
+    return [(op, scheduled[op_id]) for op_id, op in builder.ops.items() if op_id in scheduled]
+
+
 def _keep_way(builder: Builder, op: OpVar, done: ScheduledOperation) -> None:
     """Fix the way (option and agents) in which ``done`` was carried out."""
     for alt in op.alts:
@@ -370,13 +369,18 @@ def _keep_way(builder: Builder, op: OpVar, done: ScheduledOperation) -> None:
 def _never_longer(
     builder: Builder,
     schedule: Schedule,
-    result: Schedule,
+    clock: float,
     time_limit: float,
     workers: int,
     seed: int,
+    deterministic: bool,
+    wall_limit: float | None,
 ) -> Schedule:
-    """``result`` of a neighbourhood step, or ``schedule`` when it is not shorter or
-    has no solution, with the model's static bound and the status it gives."""
+    """Solve a neighbourhood step's model: its result, or ``schedule`` when that is not
+    shorter or has no solution, with the model's static bound and the status it gives."""
+    result = _run(
+        builder.model, builder, clock, time_limit, workers, seed, deterministic, wall_limit
+    )
     if result.makespan is None or (
         schedule.makespan is not None and result.makespan > schedule.makespan
     ):
