@@ -99,15 +99,17 @@ def improve_windows(
     gain, until a window spans the whole schedule. The search stops there, when the
     makespan meets the model's bound (status OPTIMAL) or the busiest agent never idles,
     when the solves have used ``time_limit`` seconds in all (deterministic time, as in
-    :func:`cpsat.solve`, and SOLVE_SECONDS_PER_OP per operation for each), after ``windows`` solves, or at ``deadline`` on
-    :func:`time.perf_counter` (a backstop; a run it stops is not reproducible). None:
-    no such limit. Each solve is deterministic, with a time limit of SECONDS_PER_OP per
-    operation the window holds on average, or what is left of ``time_limit``.
+    :func:`cpsat.solve`, and SOLVE_SECONDS_PER_OP per operation for each), after
+    ``windows`` solves, or at ``deadline`` on :func:`time.perf_counter` (a backstop; a
+    run it stops is not reproducible). None: no such limit. Each solve is
+    deterministic, with a time limit of SECONDS_PER_OP per operation the window holds
+    on average, or what is left of ``time_limit``.
 
     A sweep of windows without gain is followed, unless the schedule is the one the
     last such sweep had, by a sweep of deferrals (module docstring): for each gap,
-    each kind of operation, and each count of DEFER_COUNTS; each re-timed (:func:`cpsat.retime`, RETIME_SECONDS) and counted
-    as a solve. The first that shortens the schedule ends it, and windows start again.
+    each kind of operation, and each count of DEFER_COUNTS; each re-timed
+    (:func:`cpsat.retime`, RETIME_SECONDS) and counted as a solve. The first that
+    shortens the schedule ends it, and windows start again.
     """
     best = schedule
     solved = improved = 0
