@@ -125,9 +125,8 @@ def improve_windows(
             gaps = idle_gaps(best)
             if k >= len(gaps):
                 break
-            wall = deadline - time.perf_counter()
-            out = wall <= 0 or left < MIN_WINDOW_SECONDS
-            if out or (windows is not None and solved >= windows):
+            out, wall = _next_solve(deadline, left, windows, solved)
+            if out:
                 return WindowSearch(best, solved, improved, width)
             end = gaps[k][0] + width / 2
             size = width / (best.makespan or 1.0) * len(best.operations)
@@ -139,7 +138,7 @@ def improve_windows(
                 time_limit=min(max(MIN_WINDOW_SECONDS, SECONDS_PER_OP * size), left),
                 workers=workers,
                 seed=seed,
-                wall_limit=wall if math.isfinite(wall) else None,
+                wall_limit=wall,
             )
             solved += 1
             left -= _cost(model, new)
@@ -152,13 +151,12 @@ def improve_windows(
         done = best.status is SolveStatus.OPTIMAL or not idle_gaps(best)
         if not done and not gained and best is not deferred_from:
             deferred_from = best
-            for end, kind, count in _deferrals(model, best):
-                wall = deadline - time.perf_counter()
-                out = wall <= 0 or left < MIN_WINDOW_SECONDS
-                if out or (windows is not None and solved >= windows):
+            agent = busiest_agent(best)
+            assert agent is not None  # the schedule has idle gaps, so operations
+            for end, kind, count in _deferrals(model, best, agent):
+                out, wall = _next_solve(deadline, left, windows, solved)
+                if out:
                     return WindowSearch(best, solved, improved, width)
-                agent = busiest_agent(best)
-                assert agent is not None
                 order = deferred(model, best, agent, kind, end, count)
                 if order is None:
                     continue
@@ -169,7 +167,7 @@ def improve_windows(
                     time_limit=min(RETIME_SECONDS, left),
                     workers=workers,
                     seed=seed,
-                    wall_limit=wall if math.isfinite(wall) else None,
+                    wall_limit=wall,
                     shorter=True,
                 )
                 solved += 1
@@ -183,6 +181,17 @@ def improve_windows(
             return WindowSearch(best, solved, improved, width)
         if not gained:
             width = min(best.makespan or 0.0, width * GROWTH)
+
+
+def _next_solve(
+    deadline: float, left: float, windows: int | None, solved: int
+) -> tuple[bool, float | None]:
+    """Whether the search stops before another solve (the deadline passed, less than
+    MIN_WINDOW_SECONDS of the budget left, or ``windows`` solves done), and the
+    wall-clock cap of that solve (None when there is no deadline)."""
+    wall = deadline - time.perf_counter()
+    out = wall <= 0 or left < MIN_WINDOW_SECONDS or (windows is not None and solved >= windows)
+    return out, (wall if math.isfinite(wall) else None)
 
 
 def _cost(model: SchedulingModel, s: Schedule) -> float:
@@ -228,15 +237,16 @@ def deferred(
     for p in model.precedences:
         if p.before in at and p.after in at:
             after.setdefault(p.before, []).append(p.after)
+    rank = {op_id: k for k, op_id in enumerate(order)}
     movable = []
-    for k, o in enumerate(ops):
+    for o in ops:
         if o.agents != (agent,) or kinds.get(o.id) != kind or o.start >= end:
             continue
         later = [at[n] for n in after.get(o.id, ()) if at[n].start >= o.end - 1e-9]
         if not later:
             continue
         then = min(later, key=lambda n: (n.start, n.end, n.id)).id
-        if order.index(then) != k + 1:
+        if rank[then] != rank[o.id] + 1:
             movable.append((o.id, then))
     if count < 1 or len(movable) < count:
         return None
@@ -246,13 +256,12 @@ def deferred(
     return order
 
 
-def _deferrals(model: SchedulingModel, s: Schedule) -> list[tuple[float, str, int]]:
+def _deferrals(model: SchedulingModel, s: Schedule, agent: str) -> list[tuple[float, str, int]]:
     """The deferrals a sweep tries on ``s``: (end, kind, count) for each gap of the
-    busiest agent that has work before and after it, the latest first (where the
-    console's slivers that no window closes are); for each, the kinds of operation the
-    agent does alone before it, by name; for each, the counts of DEFER_COUNTS."""
+    busiest agent ``agent`` that has work before and after it, the latest first (where
+    the console's slivers that no window closes are); for each, the kinds of operation
+    the agent does alone before it, by name; for each, the counts of DEFER_COUNTS."""
     kinds = {op.id: op.kind for op in model.operations}
-    agent = busiest_agent(s)
     found = []
     for gap_start, end in reversed(idle_gaps(s)):
         if gap_start <= 0 or end >= (s.makespan or 0.0):

@@ -874,7 +874,7 @@ def _recipe_schedules(
         if free.status.has_solution:
             found.append((own, free))
             bound = max(bound, free.lower_bound or 0.0)
-    if found and REFINE_SHARE > 0:
+    if found:
         om, best = min(found, key=lambda o: o[1].makespan or math.inf)
         if (best.makespan or 0.0) > bound + 1e-9:
             refined = improve_windows(

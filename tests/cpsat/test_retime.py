@@ -154,12 +154,6 @@ def test_retimed_orders_are_valid_followed_and_never_longer(
     assert new.makespan <= s.makespan + 1e-9
     assert new.choices == s.choices
     assert {o.id: o.agents for o in new.operations} == {o.id: o.agents for o in s.operations}
-    if new.makespan < s.makespan - 1e-9:
-        got = [
-            o.id
-            for o in sorted(new.operations, key=lambda o: (o.start, o.end))
-            if agent in o.agents
-        ]
-        # Zero-length operations may share a start with their neighbours.
-        if all(o.end > o.start for o in new.operations):
-            assert got == asked[agent]
+    # Zero-length operations may share a start with their neighbours.
+    if new.makespan < s.makespan - 1e-9 and all(o.end > o.start for o in new.operations):
+        assert _order(new, agent) == asked[agent]
