@@ -402,3 +402,23 @@ def test_a_grasp_failing_after_the_lift_leaves_nothing_held_for_the_next(world, 
     first, second = result.reason.split(f"{g.name}: ")[1:]
     assert "pre-place: out of reach" in first
     assert first.rstrip("; ") == second.rstrip(")")
+
+
+def test_a_dowel_turned_on_its_cradle_is_picked_turned_from_storage(world):
+    # Turned 180 degrees about its own axis, a dowel is the same solid: the storage pose
+    # takes the turn, so a grasp from above in storage is from above on the cradle too.
+    import math
+
+    from tmp.motion.placements import world_from_spot_component
+    from tmp.motion.transforms import rot_z
+
+    part, spot = "D_2", "spot_2"
+    result = world.transfer_to_spot(part, spot, 180)
+    assert result.ok, result.reason
+    grasp = next(g for g in world.storage_grasps(part, 180) if g.name == result.grasp)
+    spec = world.geo.spec(part)
+    on_cradle = world_from_spot_component(world.cell, spot, spec) @ rot_z(math.radians(180))
+    assert (world.storage_pose(part, 180) @ grasp.matrix)[2, 2] < -0.9
+    assert (on_cradle @ grasp.matrix)[2, 2] < -0.9
+    # The same grasp, unturned in storage, would come from below on the turned cradle.
+    assert (world.storage_pose(part) @ grasp.matrix)[2, 2] > 0.9

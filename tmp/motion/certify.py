@@ -84,22 +84,20 @@ class SweepBound:
         if flange_points is not None and len(flange_points):
             by_frame[6].extend(np.asarray(flange_points, dtype=float))
         self.points = [np.array(p).reshape(-1, 3) for p in by_frame]
+        # All points at once: each in its frame's coordinates, with its frame's index.
+        self._local = np.concatenate(self.points)
+        self._frame = np.concatenate([np.full(len(p), i) for i, p in enumerate(self.points)])
+        self._beyond = self._frame[None, :] > np.arange(6)[:, None]  # point beyond joint i
 
     def radii(self, q: np.ndarray) -> np.ndarray:
         """For each joint, the farthest point beyond it from its axis, at ``q`` (m)."""
-        frames = fk_frames(q, self.dh)
-        world = [
-            (f[:3, :3] @ p.T).T + f[:3, 3] if len(p) else p
-            for f, p in zip(frames, self.points, strict=True)
-        ]
-        out = np.zeros(6)
-        for i in range(6):
-            axis, origin = frames[i][:3, 2], frames[i][:3, 3]
-            pts = np.concatenate([w for w in world[i + 1 :] if len(w)])
-            rel = pts - origin
-            along = rel @ axis
-            out[i] = float(np.sqrt(np.max(np.sum(rel * rel, axis=1) - along * along).clip(0)))
-        return out
+        frames = np.stack(fk_frames(q, self.dh))
+        rot, origin = frames[:, :3, :3], frames[:, :3, 3]
+        world = np.einsum("nij,nj->ni", rot[self._frame], self._local) + origin[self._frame]
+        rel = world[None, :, :] - origin[:6, None, :]
+        along = np.einsum("knj,kj->kn", rel, rot[:6, :, 2])
+        perp2 = np.einsum("knj,knj->kn", rel, rel) - along * along
+        return np.sqrt(np.where(self._beyond, perp2, 0.0).max(axis=1).clip(0))
 
     def step(self, q: np.ndarray, dq: np.ndarray, allowed: float) -> float:
         """The largest fraction of ``dq`` from ``q`` that moves no point more than ``allowed``."""
@@ -172,16 +170,20 @@ def certify_segment(
     bound: SweepBound,
     min_clearance: float,
     zones: Sequence[tuple[str, np.ndarray, np.ndarray]] = (),
+    max_step: float = MAX_STEP,
 ) -> Certificate:
     """Walk the straight joint segment ``qa`` → ``qb`` and certify it collision-free.
 
     The held parts (:meth:`Simulation.hold`) are set before the call; the arm is left
-    where it was.
+    where it was. ``max_step``: the longest step (m). A path's certificate uses
+    :data:`MAX_STEP`; a planner's search may take longer steps (each still no longer
+    than the clearance allows, so nothing is passed through), and the path it returns
+    is then certified with :data:`MAX_STEP`.
     """
     a, b = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
     dq = b - a
     moves = bool(np.any(dq != 0.0))
-    horizon = MAX_STEP + min_clearance / 2
+    horizon = max_step + min_clearance / 2
     near = None if mode.near is None else np.asarray(mode.near)
     s, checks, least = 0.0, 0, horizon
     entered: set[str] = set()
@@ -210,4 +212,4 @@ def certify_segment(
                 return Certificate(False, d, checks, reason, frozenset(entered))
             if s >= 1.0 or not moves:
                 return Certificate(True, least, checks, "", frozenset(entered))
-            s = min(1.0, s + bound.step(q, dq, min(d - min_clearance / 2, MAX_STEP)))
+            s = min(1.0, s + bound.step(q, dq, min(d - min_clearance / 2, max_step)))

@@ -38,6 +38,7 @@ from itertools import pairwise
 import numpy as np
 
 from tmp.motion.certify import (
+    MAX_STEP,
     CheckMode,
     SweepBound,
     box_corners,
@@ -66,6 +67,8 @@ LINE_DEPTH = 5  # bisections of a straight tool line at most
 JUMP = 0.5  # rad: a joint turning more than this on a short straight line is a jump
 PLANNER_ITERATIONS = 400
 PLANNER_SEED = 0
+SEARCH_STEP = 0.02  # m: the longest step of the planner's edge checks (MAX_STEP on the path)
+HOVERS = (0.0, 0.005, 0.01, 0.02, 0.04)  # m: rises tried above a pre-insertion that touches
 WRIST_POINTS = ((4, (0.0, 0.0, 0.0)), (5, (0.0, 0.0, 0.0)))  # the two wrist centres
 
 
@@ -170,10 +173,18 @@ class _Planner:
 
     # -- paths ------------------------------------------------------------------------
 
-    def certify(self, qa, qb, mode: CheckMode, stage: str | None = "certification"):
+    def certify(
+        self,
+        qa,
+        qb,
+        mode: CheckMode,
+        stage: str | None = "certification",
+        max_step: float = MAX_STEP,
+    ):
         t = time.perf_counter()
+        zones = self.zones if max_step == MAX_STEP else ()
         cert = certify_segment(
-            self.sim, qa, qb, mode, self.bound, self.settings.min_clearance, self.zones
+            self.sim, qa, qb, mode, self.bound, self.settings.min_clearance, zones, max_step
         )
         if stage is not None:
             self.compute[stage] += time.perf_counter() - t
@@ -195,19 +206,34 @@ class _Planner:
         if cert.ok:
             return [qa, qb], [cert]
 
-        def free(u, v) -> bool:
-            return self.certify(np.asarray(u), np.asarray(v), mode, None).ok
+        for step in (SEARCH_STEP, MAX_STEP):  # long steps first; certified steps if need be
 
-        t = time.perf_counter()
-        lo, hi = self.limits.lower, self.limits.upper
-        result = plan_path(
-            tuple(qa), tuple(qb), free, lo, hi, seed=PLANNER_SEED, max_iterations=PLANNER_ITERATIONS
-        )
-        self.compute["planning"] += time.perf_counter() - t
-        if not result.ok:
-            raise _Failed(f"{what}: the straight line is blocked ({cert.reason}); {result.reason}")
-        path = [np.asarray(q, dtype=float) for q in result.path]
-        return path, self.edges(path, mode, what)
+            def free(u, v, step=step) -> bool:
+                return self.certify(np.asarray(u), np.asarray(v), mode, None, step).ok
+
+            t = time.perf_counter()
+            lo, hi = self.limits.lower, self.limits.upper
+            result = plan_path(
+                tuple(qa),
+                tuple(qb),
+                free,
+                lo,
+                hi,
+                seed=PLANNER_SEED,
+                max_iterations=PLANNER_ITERATIONS,
+            )
+            self.compute["planning"] += time.perf_counter() - t
+            if not result.ok:
+                raise _Failed(
+                    f"{what}: the straight line is blocked ({cert.reason}); {result.reason}"
+                )
+            path = [np.asarray(q, dtype=float) for q in result.path]
+            try:
+                return path, self.edges(path, mode, what)
+            except _Failed:
+                if step == MAX_STEP:
+                    raise
+        raise AssertionError("unreachable")
 
     # -- timing -----------------------------------------------------------------------
 
@@ -317,11 +343,17 @@ class _Planner:
             segs.append(("lift", line, self.edges(line, lift_mode, "lift"), self.caps(True, None)))
             q_lift = line[-1]
             q_pre_place = self.ik(pre_place_tool, q_place, f"pre-{place.label}", check=False)
-            path, certs = self.transit(q_lift, q_pre_place, CheckMode(), "transit")
+            hover_tool, q_hover, rise = self._hover(pre_place_tool, q_pre_place, place)
+            path, certs = self.transit(q_lift, q_hover, CheckMode(), "transit")
             segs.append(("transit", path, certs, self.caps(True, None)))
-            margin = max(st.support_margin, place.distance) if place.speed else st.support_margin
+            if place.speed:
+                margin = max(st.support_margin, float(np.hypot(place.distance, rise)) + 0.01)
+            else:
+                margin = st.support_margin
             land = CheckMode((), place.support, tuple(place_tool[:3, 3]), margin)
             line = self.line(q_pre_place, pre_place_tool, place_tool, place.label)
+            if rise > 0:  # down onto the mate first, then along the mating direction
+                line = [*self.line(q_hover, hover_tool, pre_place_tool, place.label)[:-1], *line]
             line[-1] = q_place if np.allclose(line[-1], q_place, atol=1e-6) else line[-1]
             segs.append(
                 (
@@ -340,6 +372,29 @@ class _Planner:
         first = self._result(req.key, grasp, segs)
         retreat = self._result(replace(req.key, kind="retreat"), grasp, after)
         return (first, replace(retreat, compute=Compute()))
+
+    def _hover(self, pre_tool: Transform, q_pre: np.ndarray, place: Rest):
+        """Where the transit ends: the pre-insertion pose, or, when the element there is
+        within twice ``min_clearance`` of something (a bracket sliding along the face it
+        mates with), the lowest of :data:`HOVERS` above it that is clear."""
+        if place.speed is None:
+            return pre_tool, q_pre, 0.0
+        gap = 2 * self.settings.min_clearance
+        t = time.perf_counter()
+        try:
+            for rise in HOVERS:
+                tool = translation(0.0, 0.0, rise) @ pre_tool
+                q = q_pre if rise == 0 else self.ik(tool, q_pre, f"pre-{place.label}", check=False)
+                self.sim.set_q(q)
+                d, what = self.sim.clearance(gap)
+                if d >= gap:
+                    return tool, q, rise
+        finally:
+            self.compute["certification"] += time.perf_counter() - t
+        near = f"overlap by {-d * 1000:.1f} mm" if d < 0 else f"within {d * 1000:.1f} mm"
+        raise _Failed(
+            f"pre-{place.label}: {what} {near} at every rise up to {HOVERS[-1] * 100:.0f} cm"
+        )
 
     def _hold(self, grasp: Grasp) -> None:
         """Attach the payload to the tool as the grasp holds it."""

@@ -20,6 +20,7 @@ import argparse
 import io
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import pairwise
 from pathlib import Path
 
 import matplotlib.image
@@ -29,6 +30,7 @@ import pybullet as pb
 from tmp.io import atomic_write
 from tmp.motion.cell import REPO, Workcell, load_workcell
 from tmp.motion.components import MODEL_SET, parts_from_bill
+from tmp.motion.results import MotionResult
 from tmp.motion.sim import Simulation
 from tmp.motion.storage import layout_storage
 from tmp.motion.transforms import translation
@@ -91,6 +93,47 @@ def decorate(
             "human:body", "cylinder", (0.17, 1.05), translation(x, y, 0.525 + 0.2), HUMAN_COLOR
         )
         sim.add_marker("human:head", "sphere", (0.11,), translation(x, y, 1.40), HUMAN_COLOR)
+
+
+# One colour per kind of segment, for the tool's trace in a path picture.
+SEGMENT_COLORS = {
+    "neutral-pregrasp": (0.55, 0.55, 0.60, 1.0),
+    "approach": (0.15, 0.45, 0.95, 1.0),
+    "lift": (0.10, 0.75, 0.85, 1.0),
+    "transit": (0.95, 0.75, 0.10, 1.0),
+    "place": (0.85, 0.15, 0.15, 1.0),
+    "insert": (0.85, 0.15, 0.15, 1.0),
+    "retreat": (0.60, 0.25, 0.80, 1.0),
+    "neutral-return": (0.30, 0.30, 0.30, 1.0),
+}
+
+
+def trace_path(
+    sim: Simulation, result: MotionResult, step: float = 0.01, name: str = "trace"
+) -> dict[str, float]:
+    """Mark the tool point along a motion result's certified joint lines, a small sphere
+    about every ``step`` metres, coloured by segment (:data:`SEGMENT_COLORS`); visual
+    only, the markers named ``name:k``. Returns each traced segment's tool-path length
+    (m)."""
+    lengths: dict[str, float] = {}
+    k = 0
+    for seg in result.segments:
+        color = SEGMENT_COLORS.get(seg.label, (0.0, 0.0, 0.0, 1.0))
+        for edge in seg.edges:
+            qa, qb = np.asarray(edge.qa), np.asarray(edge.qb)
+            pa, pb_ = sim.world_from_tool(qa)[:3, 3], sim.world_from_tool(qb)[:3, 3]
+            n = max(2, int(np.ceil(np.linalg.norm(pb_ - pa) / step)) * 4)
+            points = [sim.world_from_tool(qa + (qb - qa) * u)[:3, 3] for u in np.linspace(0, 1, n)]
+            length = float(sum(np.linalg.norm(b - a) for a, b in pairwise(points)))
+            lengths[seg.label] = lengths.get(seg.label, 0.0) + length
+            walked = step
+            for a, b in pairwise(points):
+                walked += float(np.linalg.norm(b - a))
+                if walked >= step:
+                    sim.add_marker(f"{name}:{k}", "sphere", (0.005,), translation(*b), color)
+                    k += 1
+                    walked = 0.0
+    return lengths
 
 
 def render(sim: Simulation, camera: Camera) -> np.ndarray:

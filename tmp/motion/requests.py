@@ -89,12 +89,18 @@ class Cell:
     def unit_in_object(self, unit: BuildUnit) -> dict[str, Transform]:
         return {n: m for n, _s, m in element_in_object(self.geo, unit, self.world_from_object)}
 
-    def storage_grasps(self, part: str) -> tuple[Grasp, ...]:
+    def storage_pose(self, part: str, turn: int = 0) -> Transform:
+        """``world_from_part`` in storage, turned by ``turn`` degrees about the part's own
+        z. A dowel or a panel is the same solid turned by 180° about its z (through its
+        centre), so its storage pose can take the turn it has on the spot: the grasp
+        that picks it from above in storage is then from above on the cradle too."""
+        return self.storage.slot(part).matrix @ rot_z(math.radians(turn))
+
+    def storage_grasps(self, part: str, turn: int = 0) -> tuple[Grasp, ...]:
         """The part's grasps that reach it in storage from above."""
-        slot = self.storage.slot(part)
-        return tuple(
-            g for g in grasps(slot.part.spec) if (slot.matrix @ g.matrix)[2, 2] <= -FROM_ABOVE
-        )
+        pose = self.storage_pose(part, turn)
+        spec = self.storage.slot(part).part.spec
+        return tuple(g for g in grasps(spec) if (pose @ g.matrix)[2, 2] <= -FROM_ABOVE)
 
     # -- requests ---------------------------------------------------------------------
 
@@ -119,17 +125,17 @@ class Cell:
         rest = Rest(rows(world_from_grip), tuple(direction), distance, support, speed, label)
         return plan_operation(self.sim, Request(key, payload, pick, rest, tuple(grasps_), hold))
 
-    def _storage_pick(self, part: str) -> tuple[Payload, Rest]:
-        slot = self.storage.slot(part)
-        spec = slot.part.spec
+    def _storage_pick(self, part: str, turn: int = 0) -> tuple[Payload, Rest]:
+        spec = self.storage.slot(part).part.spec
         payload = Payload(part, spec, ((part, spec, rows(np.eye(4))),))
-        pick = Rest(rows(slot.matrix), DOWN, self.cell.motion.lift, self.touching((part,)))
+        pose = self.storage_pose(part, turn)
+        pick = Rest(rows(pose), DOWN, self.cell.motion.lift, self.touching((part,)))
         return payload, pick
 
     def transfer_to_spot(self, part: str, spot: str, turn: int = 0) -> MotionResult:
         """A structural body from storage onto a spot's cradle."""
         key = MotionKey("transfer", part, part, spot, None, turn)
-        payload, pick = self._storage_pick(part)
+        payload, pick = self._storage_pick(part, turn)
         dest = world_from_spot_component(self.cell, spot, payload.spec) @ rot_z(math.radians(turn))
         return self._plan(
             key,
@@ -140,7 +146,7 @@ class Cell:
             self.cell.motion.lift,
             None,
             "place",
-            self.storage_grasps(part),
+            self.storage_grasps(part, turn),
         )[0]
 
     def transfer_to_bay(self, bracket: str, spot: str, turn: int = 0) -> MotionResult:
@@ -222,7 +228,8 @@ class Cell:
         parts = tuple((n, self.geo.spec(n), rows(body_from_world @ at_spot[n])) for n in names)
         payload = Payload(body, self.geo.spec(body), parts)
         with self.placed({**standing, **at_spot}):
-            pick = Rest(rows(world_from_body), DOWN, self.cell.motion.lift, self.touching(names))
+            support = self.touching(names)
+            pick = Rest(rows(world_from_body), DOWN, self._lift_clear(names, support), support)
             candidates = _all_grasps(self.geo.spec(body), world_from_body)
             world_dir = self.world_from_object[:3, :3] @ np.asarray(direction)
             return self._plan(
@@ -237,6 +244,13 @@ class Cell:
                 candidates,
                 hold,
             )
+
+    def _lift_clear(self, names: Sequence[str], support: Sequence[str]) -> float:
+        """How far an element rises off its cradle: ``lift`` above the support's top for
+        its lowest part (a bracket hosted at its end hangs below the body)."""
+        bottom = min(float(self.sim.box(n)[0][2]) for n in names)
+        top = max((float(self.sim.box(n)[1][2]) for n in support), default=bottom)
+        return self.cell.motion.lift + max(0.0, top - bottom)
 
     def mating_direction(
         self, unit: BuildUnit, context: Sequence[str]

@@ -581,6 +581,11 @@ class Simulation:
         ids = {b for b, _link in found or ()}
         return [n for n, b in self.bodies.items() if b in ids]
 
+    def box(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """A body's axis-aligned world box (m): its lower and upper corners."""
+        lo, hi = pb.getAABB(self.body(name), -1, physicsClientId=self.client)
+        return np.asarray(lo), np.asarray(hi)
+
     def boxes(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """Axis-aligned world boxes of the arm's links (``robot:<link>``) and held parts."""
         c = self.client
