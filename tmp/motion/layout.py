@@ -65,7 +65,7 @@ model set's geometry is not known:
    insertion direction when it holds no panel, rolled by rule 2b or 2c.
 
 With these rules, on the four shipped tasks, every attach point a bracket joins lies
-inside its box (within 2 mm; tests/motion/test_layout.py).
+inside its box (within 2 mm; tests/tmp/motion/test_layout.py).
 
 The element at a spot. An element rests with its body on a build spot's cradle
 (:func:`~tmp.motion.placements.world_from_spot_component`), turned by ``turn`` about

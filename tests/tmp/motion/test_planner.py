@@ -32,7 +32,7 @@ from tmp.motion.planner import (
     sampling_box,
 )
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 DIM = 6
 LOWER = (-2 * math.pi,) * DIM
 UPPER = (2 * math.pi,) * DIM
@@ -338,7 +338,7 @@ def test_ompl_is_reproducible_in_one_process_and_across_processes():
         [
             sys.executable,
             "-c",
-            "from tests.motion.test_planner import _ompl_case\nprint(_ompl_case())",
+            "from tests.tmp.motion.test_planner import _ompl_case\nprint(_ompl_case())",
         ],
         cwd=ROOT,
         capture_output=True,

@@ -30,7 +30,7 @@ from tmp.motion.sim import Simulation
 from tmp.motion.transforms import rows, translation
 from tmp.pipeline import find_recipe, load_design
 
-TABLE = Path(__file__).resolve().parents[2] / "tasks" / "table.yaml"
+TABLE = Path(__file__).resolve().parents[3] / "tasks" / "table.yaml"
 BRACKET, SPOT = "T1", "spot_2"
 TRANSFER = [
     "neutral-pregrasp",

@@ -14,7 +14,7 @@ from tmp.motion.errors import StorageLayoutError
 from tmp.motion.layout import load_geometry
 from tmp.motion.storage import layout_storage
 
-TASKS = Path(__file__).resolve().parents[2] / "tasks"
+TASKS = Path(__file__).resolve().parents[3] / "tasks"
 PARTS = {name: load_geometry(TASKS / f"{name}.yaml").parts for name in ("table", "shelf")}
 
 
