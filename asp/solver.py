@@ -14,8 +14,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import clingo
-import clingo.ast as cast
+import clingo  # noqa: TID251 (the engine's own package)
+import clingo.ast as cast  # noqa: TID251 (the engine's own package)
 
 from asp.errors import RuleFileError
 

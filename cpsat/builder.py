@@ -38,7 +38,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ortools.sat.python import cp_model
+from ortools.sat.python import cp_model  # noqa: TID251 (the engine's own package)
 
 from cpsat.bounds import lower_bound_ticks
 from cpsat.model import (

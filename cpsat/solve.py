@@ -50,7 +50,7 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 
-from ortools.sat.python import cp_model
+from ortools.sat.python import cp_model  # noqa: TID251 (the engine's own package)
 
 from cpsat.builder import Builder, Item, OpVar
 from cpsat.errors import CpsatError, ParameterError

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import matplotlib.image
 import numpy as np
-import pybullet as pb
+import pybullet as pb  # noqa: TID251 (the engine's own package)
 
 from tmp.io import atomic_write
 from tmp.motion.cell import REPO, Workcell, load_workcell

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pybullet as pb
+import pybullet as pb  # noqa: TID251 (the engine's own package)
 
 from tmp.motion.cell import Block, Workcell
 from tmp.motion.components import ComponentSpec

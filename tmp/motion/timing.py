@@ -49,10 +49,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
-import toppra as ta
-import toppra.algorithm as ta_algorithm
-from toppra.constants import JVEL_MAXSD
-from toppra.interpolator import AbstractGeometricPath
+import toppra as ta  # noqa: TID251 (the engine's own package)
+import toppra.algorithm as ta_algorithm  # noqa: TID251 (the engine's own package)
+from toppra.constants import JVEL_MAXSD  # noqa: TID251 (the engine's own package)
+from toppra.interpolator import AbstractGeometricPath  # noqa: TID251 (the engine's own package)
 
 from tmp.errors import MotionError
 from tmp.motion.kinematics import JointLimits, fk_frames_batch
