@@ -2,7 +2,7 @@
 
 An automorphism of a design is a renaming of its components and brackets that keeps
 component kinds, bracket types and slot specifications, and maps connections onto
-connections; attach-point names are ignored (DESIGN.md). It acts on recipes by
+connections; attach-point names are ignored (docs/design.md, Words). It acts on recipes by
 ``(s.h)(s(b)) = s(h(b))``. Two recipes in one orbit are one strategy.
 
 Counting needs no enumeration. A recipe is fixed by ``s`` when ``h(s(b)) = s(h(b))``

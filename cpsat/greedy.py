@@ -53,8 +53,8 @@ gap of the busiest agent; the others redraw one operation's tie-breaker."""
 
 GAP_WAITS = 0.3
 """float: The share of gap-filling steps that pull the operation ending the gap, with
-its predecessors, ahead of an operation that starts during the gap (the robot brings
-the anchor first while the human waits for a panel and a bracket)."""
+its predecessors, ahead of an operation that starts during the gap (one agent serves
+another's later need first while that agent waits)."""
 
 GAP_REACH = 7
 """int: A gap-filling step pulls one of the busiest agent's next this many operations

@@ -10,15 +10,13 @@ with the most work, where a shorter schedule has to come from, keeping each
 improvement; after a sweep over the gaps that finds none it widens the windows, since
 a gap that one window cannot close may need more operations moved.
 
-Some gaps no window closes, however wide: a one-second sliver before a joint
-operation, when the work that must cover the move before it comes in threes. The
-console's 1371 s schedules end with eight dowels, each built (3 + 3 + 6 s) while the
-one before it moves (10 s) and then held: the human's work during each move ends at
-the hold, so it must be 12 s, and a build split across two moves leaves 9 s for one
-of them. Closing the sliver takes delaying one short operation in every build back to
-where there is slack, 300 s earlier: a change of order, not of times, that CP-SAT
-did not find in 15 minutes with the 115 operations after 900 s free and the makespan
-capped at 1370 s. So a sweep of windows
+Some gaps no window closes, however wide: a short sliver before a joint operation,
+when the work of one agent that must fill the other's operation before it comes in
+pieces that do not add up to its length. A chain of such gaps can only close by
+delaying one short operation in each of many repeated blocks back to where there is
+slack, far earlier: a change of order, not of times, that a window around the gap
+cannot express and a whole-model solve may not find (BENCHMARKS.md has an instance).
+So a sweep of windows
 that gains nothing is followed by a sweep of *deferrals* (:func:`deferred`): the
 busiest agent's last few operations of one kind before a gap each move, in its
 order, to just before the first later operation of its that must follow them, and
@@ -38,8 +36,8 @@ from cpsat.schedule import Schedule, SolveStatus
 from cpsat.solve import DEFAULT_SEED, DETERMINISTIC_UNITS_PER_SECOND, reschedule_window, retime
 
 OPS_PER_WINDOW = 20
-"""int: Operations in the first windows of a sweep, on average: CP-SAT solves such a
-window of the console's schedule to the best it allows in under a second."""
+"""int: Operations in the first windows of a sweep, on average: small enough that
+CP-SAT solves a window to the best it allows in about a second."""
 
 GROWTH = 1.5
 """float: How much wider the windows of the next sweep are, after a sweep without gain."""
@@ -54,17 +52,17 @@ MIN_WINDOW_SECONDS = 1.0
 SOLVE_SECONDS_PER_OP = 0.001
 """float: What a window or a re-timing costs of the budget beyond its deterministic
 time, per operation of the model, in seconds. CP-SAT's presolve takes wall time that
-its deterministic count hardly sees: on the console (385 operations) a window counts
-0.77 s and takes 1.1 s, a re-timing that presolve finds infeasible counts nothing and
-takes 0.12 s. Charging by size keeps the budget near the clock, and reproducible."""
+its deterministic count hardly sees (a re-timing that presolve finds infeasible counts
+nothing); charging by the model's size keeps the budget near the clock, and
+reproducible."""
 
 RETIME_SECONDS = 2.0
 """float: The time limit of one deferral's :func:`cpsat.retime`, which looks only for
-a shorter schedule (the console's find one, or that there is none, in 0.1 to 0.4 s)."""
+a shorter schedule with every agent's order fixed (a small search)."""
 
 DEFER_COUNTS = (1, 2, 3, 4, 6, 8, 11, 16, 23, 32)
 """tuple[int, ...]: How many operations of one kind a deferral moves: the last that
-many before a gap (the console's slivers that no window closes needed 4 to 16)."""
+many before a gap, in roughly geometric steps."""
 
 
 @dataclass(frozen=True)
@@ -259,7 +257,7 @@ def deferred(
 def _deferrals(model: SchedulingModel, s: Schedule, agent: str) -> list[tuple[float, str, int]]:
     """The deferrals a sweep tries on ``s``: (end, kind, count) for each gap of the
     busiest agent ``agent`` that has work before and after it, the latest first (where
-    the console's slivers that no window closes are); for each, the kinds of operation
+    slivers that no window closes gather, near the end); for each, the kinds of operation
     the agent does alone before it, by name; for each, the counts of DEFER_COUNTS."""
     kinds = {op.id: op.kind for op in model.operations}
     found = []

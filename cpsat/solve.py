@@ -283,17 +283,17 @@ def retime(
     The choices and every operation's way (agents) stay as they are; the times are
     all free. With each agent's order fixed what is left is mostly a network of
     precedences (the zones and spans shared between agents still to decide), which
-    CP-SAT solves to optimality in 0.3 to 7 s on the console's 385 operations, where
-    the whole model takes hours: so a change of order is judged by the best schedule
-    it allows, not by a greedy placement. The
+    CP-SAT solves to optimality far faster than the whole model (BENCHMARKS.md): so a
+    change of order is judged by the best schedule it allows, not by a greedy
+    placement. The
     result is never longer than ``schedule`` and its status follows the model's own
     bound, as for :func:`reschedule_window`; it is ``schedule`` itself when the orders
     allow no schedule or nothing shorter is found in the budget.
 
     ``sequences`` maps an agent to every operation of ``schedule`` that it takes
     part in, each once. With ``shorter``, only schedules shorter than ``schedule`` are
-    sought: CP-SAT then proves in a tenth of a second that most orders allow none
-    (on the console), where finding the best one in such an order takes seconds.
+    sought: CP-SAT then proves quickly that most orders allow none, where finding the
+    best one in such an order takes much longer.
 
     Raises
     ------

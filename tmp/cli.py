@@ -1,6 +1,6 @@
 """The ``coassembly`` command line: ``main(argv=None) -> int``.
 
-Exit status (DESIGN.md): 0 solved; 1 well-formed but no solution (the cause is named);
+Exit status (docs/design.md): 0 solved; 1 well-formed but no solution (the cause is named);
 2 bad input (the file and field or line are named). Results go to stdout, progress
 and warnings to stderr.
 """

@@ -1,8 +1,8 @@
 %*
 coassembly's ASP contract: every input and output predicate of the rule files.
 All names (instances, kinds, brackets, slots, attach points) are strings; counts and
-labels are integers. The Python side produces the inputs in asp/facts.py and reads the
-outputs in asp/design.py and asp/recipes.py; user rule files (--rules) may use every
+labels are integers. The Python side produces the inputs (asp/design.py: design_facts, asp/recipes.py:
+recipe_facts) and reads the outputs in asp/design.py and asp/recipes.py; user rule files (--rules) may use every
 predicate listed here.
 *%
 

@@ -263,7 +263,7 @@ class Workcell:
 
     @property
     def zones(self) -> tuple[Zone, ...]:
-        """Storage, each build spot, the object area (the zones of DESIGN.md)."""
+        """Storage, each build spot, the object area (the zones of docs/design.md)."""
         st = self.storage
         height = 0.6  # storage zone: from the table top to 0.6 m above it
         storage = Zone(
