@@ -19,6 +19,7 @@ import networkx as nx
 
 from asp.geometry import near_pairs
 from asp.solver import Program, fact, iter_atoms
+from asp.status import DesignStatus
 from asp.task import Configuration, Task
 
 
@@ -96,9 +97,9 @@ class Design:
 
 @dataclass(frozen=True)
 class DesignResult:
-    """The designs the rules admit: status ``unique``, ``ambiguous`` or ``none``."""
+    """The designs the rules admit: status unique, ambiguous or none."""
 
-    status: str
+    status: DesignStatus
     designs: tuple[Design, ...]  # pairwise non-isomorphic, in a stable order
     complete: bool  # every labelled design was enumerated
     labelled: int  # how many labelled designs clingo produced
@@ -289,7 +290,7 @@ def derive_designs(
     """
     why = _slot_mismatch(task)
     if why:
-        return DesignResult("none", (), True, 0, f"no design: {why}")
+        return DesignResult(DesignStatus.NONE, (), True, 0, f"no design: {why}")
     instances = _instances(task)
     prog = Program(["design.lp"], design_facts(task))
     prog.ground()
@@ -303,7 +304,7 @@ def derive_designs(
         reason = "no design: no way to join the attach points with the brackets"
         if task.layout is not None:
             reason += " under the layout (are the attach points that share a bracket within the tolerance?)"
-        return DesignResult("none", (), True, 0, reason)
+        return DesignResult(DesignStatus.NONE, (), True, 0, reason)
     designs = [_design_from_model(task, m, instances) for m in out.models]
     classes: dict[str, list[tuple[Design, nx.Graph]]] = defaultdict(list)
     reps: list[Design] = []
@@ -328,7 +329,7 @@ def derive_designs(
         )
         words = "; ".join(", ".join(p) for p in parts)
         return DesignResult(
-            "none",
+            DesignStatus.NONE,
             (),
             out.exhausted,
             len(out.models),
@@ -336,9 +337,9 @@ def derive_designs(
         )
     reps = whole
     complete = out.exhausted
-    status = "unique" if len(reps) == 1 and complete else "ambiguous"
+    status = DesignStatus.UNIQUE if len(reps) == 1 and complete else DesignStatus.AMBIGUOUS
     reason = ""
-    if status == "ambiguous":
+    if status is DesignStatus.AMBIGUOUS:
         more = "" if complete else " at least"
         reason = f"the rules admit{more} {len(reps)} non-isomorphic designs; add a layout or pick one with --design N"
     return DesignResult(status, tuple(reps), complete, len(out.models), reason)

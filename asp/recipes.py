@@ -21,6 +21,7 @@ from pathlib import Path
 
 from asp.design import Design
 from asp.solver import Atom, Program, SolveOutcome, fact, iter_atoms
+from asp.status import RecipeStatus
 from asp.strategies import (
     automorphisms,
     count_strategies,
@@ -119,9 +120,9 @@ def count_without_rules(design: Design) -> int:
 
 @dataclass(frozen=True)
 class RecipeResult:
-    """The recipes found: status ``ok`` or ``none`` (with a reason naming the cause)."""
+    """The recipes found: status ok or none (with a reason naming the cause)."""
 
-    status: str
+    status: RecipeStatus
     recipes: tuple[Recipe, ...]
     count: int | None  # exact, or None when only a lower bound is known
     count_at_least: int
@@ -216,7 +217,7 @@ def enumerate_recipes(
     if not out.satisfiable:
         words = explain(task, design, rules, out)
         return RecipeResult(
-            "none",
+            RecipeStatus.NONE,
             (),
             0,
             0,
@@ -248,7 +249,7 @@ def enumerate_recipes(
     else:
         strategies = len({strategy_id(design, kept, dict(r.hosts)) for r in recipes})
     return RecipeResult(
-        "ok",
+        RecipeStatus.OK,
         tuple(recipes),
         exact,
         exact if exact is not None else n,

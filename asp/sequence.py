@@ -26,6 +26,7 @@ from pathlib import Path
 from asp.design import Design
 from asp.recipes import recipe_facts, rule_assumptions
 from asp.solver import Atom, Program, fact, iter_atoms
+from asp.status import OrderStatus
 from asp.task import Task
 
 
@@ -53,14 +54,9 @@ class HostCost:
 
 @dataclass(frozen=True)
 class Order:
-    """A placement order, or the reason there is none.
+    """A placement order, or the reason there is none (:class:`OrderStatus`)."""
 
-    ``status`` is ``optimal`` (the least cost among all orders), ``found`` (the best
-    found before the time limit), ``none`` (proven: no order exists) or ``unknown``
-    (no order found within the time limit).
-    """
-
-    status: str
+    status: OrderStatus
     hosts: tuple[tuple[str, str], ...] = ()  # (bracket, host), sorted by bracket
     order: tuple[str, ...] = ()  # elements in placement order; the first is the anchor
     cost: int | None = None
@@ -135,13 +131,13 @@ def find_order(
         hosts = tuple(sorted((str(b), str(h)) for b, h in iter_atoms(out.model, "host")))
         placed = sorted((int(t), str(e)) for e, t in iter_atoms(out.model, "at"))
         return Order(
-            "optimal" if out.proven else "found",
+            OrderStatus.OPTIMAL if out.proven else OrderStatus.FOUND,
             hosts,
             tuple(e for _t, e in placed),
             out.cost[0] if out.cost else 0,
         )
     if out.satisfiable is None:
-        return Order("unknown")
+        return Order(OrderStatus.UNKNOWN)
     core = [a for a in out.core if a[0] == "_mating"]
     minimal = True
     for atom in list(core):
@@ -155,4 +151,4 @@ def find_order(
             core = trial
         elif found is None:
             minimal = False
-    return Order("none", core=tuple(str(a[1][0]) for a in core), core_minimal=minimal)
+    return Order(OrderStatus.NONE, core=tuple(str(a[1][0]) for a in core), core_minimal=minimal)

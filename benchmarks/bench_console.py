@@ -38,6 +38,7 @@ from pathlib import Path
 from asp.design import derive_designs
 from asp.recipes import build_recipe
 from asp.sequence import HostCost, find_order
+from asp.status import OrderStatus
 from asp.task import load_task
 from cpsat import validate
 from tmp.operations import build_operations, human_idle_bound
@@ -178,8 +179,8 @@ def random_recipes(args, task, design, scene) -> None:
             timeout=ORDER_CHECK,
             units=dict(base.units),
         )
-        if order.status not in ("optimal", "found") or order.hosts in seen:
-            counts["repeat or no order"] += order.status in ("none", "unknown")
+        if not order.status.has_order or order.hosts in seen:
+            counts["repeat or no order"] += not order.status.has_order
             continue
         seen.append(order.hosts)
     makespans = []
@@ -231,7 +232,7 @@ def uniform_recipes(task, design, scene, n: int, per_recipe: float, seed: int) -
         own = build_operations(task, design, scene, recipe)
         order = plan_order(task, design, own, timeout=ORDER_CHECK)
         counts[f"placement order {order.status}"] += 1
-        if order.status == "none":
+        if order.status is OrderStatus.NONE:
             continue
         result = schedule_by_order(task, design, scene, recipe, per_recipe, seed=seed)
         if result is not None and result[1].status.has_solution:

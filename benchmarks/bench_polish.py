@@ -45,7 +45,7 @@ def main() -> None:
     scene = load_scene()
     base = build_operations(task, design, scene)
     order = plan_order(task, design, base, timeout=6.0, conflicts=_conflicts(60.0))
-    if order.status in ("none", "unknown"):
+    if not order.status.has_order:
         print(f"{task.name}: no placement order ({order.status})")
         return
     recipe = build_recipe(design, dict(order.hosts))

@@ -25,6 +25,7 @@ from bench_console import idle_line
 
 from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
+from asp.status import OrderStatus
 from asp.task import load_task
 from tmp.operations import build_operations
 from tmp.pipeline import schedule_recipe
@@ -127,7 +128,7 @@ def main() -> None:
         )
         om = build_operations(task, design, load_scene(), r)
         order = plan_order(task, design, om)
-        if order.status == "none":
+        if order.status is OrderStatus.NONE:
             # No placement order under the mating rules: no schedule, and clingo says why.
             print(
                 f"{name}: recipe {r.id}: no placement order: {why_no_order(om, order)[:300]}",

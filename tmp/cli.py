@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from asp.errors import AspError
+from asp.status import DesignStatus, RecipeStatus
 from cpsat.errors import CpsatError
 from tmp.errors import TmpError
 from tmp.io import dumps_json
@@ -276,13 +277,13 @@ def _pick_design(task: Any, choice: int | None, progress: Progress) -> tuple[Any
 
     progress.say(f"{task.name}: deriving the design")
     result = derive_designs(task, progress=progress.say)
-    if result.status == "none":
+    if result.status is DesignStatus.NONE:
         return None, result, result.reason
     if choice is not None:
         if choice > len(result.designs):
             return None, result, f"--design {choice}: there are only {len(result.designs)} designs"
         return result.designs[choice - 1], result, ""
-    if result.status == "ambiguous":
+    if result.status is DesignStatus.AMBIGUOUS:
         return None, result, result.reason
     return result.designs[0], result, ""
 
@@ -337,7 +338,7 @@ def _cmd_recipes(args: argparse.Namespace, progress: Progress) -> int:
         print(dumps_json(doc), end="")
     else:
         _print_recipes(task, design, result)
-    return EXIT_OK if result.status == "ok" else EXIT_UNSOLVED
+    return EXIT_OK if result.status is RecipeStatus.OK else EXIT_UNSOLVED
 
 
 def _designs_json(task: Any, designs: Any, reason: str) -> dict[str, Any]:
@@ -373,7 +374,7 @@ def _designs_json(task: Any, designs: Any, reason: str) -> dict[str, Any]:
 
 
 def _print_recipes(task: Any, design: Any, result: Any) -> None:
-    if result.status != "ok":
+    if result.status is not RecipeStatus.OK:
         print(f"{task.name}: {result.reason}")
         return
     count = f"{result.count}" if result.count is not None else f"at least {result.count_at_least}"

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from asp.design import Design, derive_designs
 from asp.recipes import Recipe, build_recipe, count_without_rules, enumerate_recipes
+from asp.status import DesignStatus, OrderStatus
 from asp.task import Task, load_task
 from cpsat import Schedule, SolveStatus, plot_gantt, validate
 from tmp.errors import TmpError
@@ -37,13 +38,13 @@ def load_design(
     """The task and its design; NoDesign when there is none or several to choose from."""
     task = load_task(path)
     result = derive_designs(task, progress=progress)
-    if result.status == "none":
+    if result.status is DesignStatus.NONE:
         raise NoDesign(result.reason)
     if design is not None:
         if design > len(result.designs):
             raise NoDesign(f"--design {design}: there are only {len(result.designs)} designs")
         return task, result.designs[design - 1]
-    if result.status == "ambiguous":
+    if result.status is DesignStatus.AMBIGUOUS:
         raise NoDesign(result.reason)
     return task, result.designs[0]
 
@@ -155,14 +156,14 @@ def schedule_recipe(
             order = plan_order(task, design, whole, timeout=time_limit)
             reason = (
                 why_no_order(whole, order)
-                if order.status == "none"
+                if order.status is OrderStatus.NONE
                 else "no placement order found within the time limit"
             )
             empty = no_schedule(whole.model, seed, workers, time_limit)
             return Scheduled(whole, empty, (), 0.0, reason)
     else:
         order = plan_order(task, design, whole, timeout=time_limit)
-        if order.status == "none":
+        if order.status is OrderStatus.NONE:
             empty = no_schedule(whole.model, seed, workers, time_limit)
             return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))
         result = schedule_one(task, design, scene, recipe, time_limit, workers, seed, deterministic)
