@@ -221,16 +221,8 @@ class _Greedy:
         self.zone: dict[str, list[tuple[int, int, frozenset[str]]]] = defaultdict(list)
         self.done: dict[str, tuple[int, int, int, tuple[str, ...]]] = {}  # start, end, option
 
-    def holds(self, guard: Guard) -> bool:
-        value = (
-            self.orders.get(guard.name, False)
-            if guard.option is None
-            else self.choices.get(guard.name) == guard.option
-        )
-        return value != guard.negated
-
     def holds_all(self, guards: tuple[Guard, ...]) -> bool:
-        return all(map(self.holds, guards))
+        return all(g.holds(self.choices, self.orders) for g in guards)
 
     def ways(self, op_id: str) -> list[tuple[int, tuple[str, ...], int]]:
         """(option, agents, ticks) for every way of doing an operation."""

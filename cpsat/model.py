@@ -22,6 +22,7 @@ impossible values, naming the offending item.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from itertools import product
 
@@ -85,6 +86,25 @@ class Guard:
     def __invert__(self) -> Guard:
         """The negated literal."""
         return replace(self, negated=not self.negated)
+
+    def holds(self, choices: Mapping[str, str], orders: Mapping[str, bool]) -> bool:
+        """Whether the literal holds under these values: the choice takes its option in
+        ``choices``, the order literal is true in ``orders``.
+
+        A choice with no value takes no option and an order literal with no value is
+        false, so the negation of an unset literal holds (:meth:`is_set` tells them
+        apart). The one evaluation of a guard: the solver's solutions, the validator,
+        the greedy scheme and the outputs all call it.
+        """
+        if self.option is None:
+            value = orders.get(self.name, False)
+        else:
+            value = choices.get(self.name) == self.option
+        return value != self.negated
+
+    def is_set(self, choices: Mapping[str, str], orders: Mapping[str, bool]) -> bool:
+        """Whether the literal has a value in these."""
+        return self.name in (orders if self.option is None else choices)
 
     def __str__(self) -> str:
         text = self.name if self.option is None else f"{self.name}={self.option}"

@@ -624,12 +624,8 @@ class _Solution:
         return cls(choices, orders, tuple(ops), tuple(spans), values, kinds)
 
     def holds(self, guard: Guard) -> bool:
-        """Whether ``guard`` holds in this solution."""
-        if guard.option is None:
-            value = dict(self.orders)[guard.name]
-        else:
-            value = dict(self.choices)[guard.name] == guard.option
-        return value != guard.negated
+        """Whether ``guard`` holds in this solution (every literal has a value)."""
+        return guard.holds(dict(self.choices), dict(self.orders))
 
     @property
     def makespan(self) -> int:

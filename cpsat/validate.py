@@ -85,15 +85,9 @@ class _Validation:
 
     def holds(self, guard: Guard) -> bool:
         """The truth of a guard in the schedule (false when its value is missing)."""
-        if guard.option is None:
-            if guard.name not in self.order_values:
-                return False
-            value = self.order_values[guard.name]
-        else:
-            if guard.name not in self.picked:
-                return False
-            value = self.picked[guard.name] == guard.option
-        return value != guard.negated
+        return guard.is_set(self.picked, self.order_values) and guard.holds(
+            self.picked, self.order_values
+        )
 
     def run(self) -> list[str]:
         self._choices()

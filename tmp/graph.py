@@ -35,22 +35,15 @@ def default_anchor(om: OperationsModel) -> str:
 
 
 def _present(om: OperationsModel, anchor: str) -> set[str]:
-    """The operations present when ``anchor`` is the anchor and the others use a spot."""
-    out = set()
-    for op in om.model.operations:
-        ok = True
-        for g in op.guard:
-            if g.name == "anchor":
-                holds = g.option == anchor
-            elif g.name.startswith("route:"):
-                holds = g.option == "spot"
-            else:
-                holds = True
-            if holds == g.negated:
-                ok = False
-        if ok:
-            out.add(op.id)
-    return out
+    """The operations present when ``anchor`` is the anchor and the others use a spot
+    (a guard on any other choice or order is taken to hold)."""
+    choices = {c.name: "spot" for c in om.model.choices if c.name.startswith("route:")}
+    choices["anchor"] = anchor
+    return {
+        op.id
+        for op in om.model.operations
+        if all(g.holds(choices, {}) for g in op.guard if g.is_set(choices, {}))
+    }
 
 
 def planning_graph(om: OperationsModel, anchor: str | None = None) -> nx.DiGraph:

@@ -9,20 +9,11 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any
 
-from cpsat import Guard, Schedule
+from cpsat import Schedule
 from tmp.operations import OperationsModel, assign_spots
 from tmp.plans import Plan, Ranking, sequential_time
 
 SCHEMA_VERSION = 1
-
-
-def _holds(guard: Guard, choices: dict[str, str], orders: dict[str, bool]) -> bool:
-    value = (
-        orders.get(guard.name, False)
-        if guard.option is None
-        else choices.get(guard.name) == guard.option
-    )
-    return value != guard.negated
 
 
 def waits_for(om: OperationsModel, schedule: Schedule) -> dict[str, list[str]]:
@@ -35,7 +26,7 @@ def waits_for(om: OperationsModel, schedule: Schedule) -> dict[str, list[str]]:
         if (
             p.before in present
             and p.after in present
-            and all(_holds(g, choices, orders) for g in p.guard)
+            and all(g.holds(choices, orders) for g in p.guard)
         ):
             out[p.after].append(p.before)
     for rule in om.model.after_one_of:

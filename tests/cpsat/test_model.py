@@ -154,3 +154,24 @@ BAD_MODELS = [
 def test_check_names_the_bad_item(model: SchedulingModel, message: str) -> None:
     with pytest.raises(ModelError, match=message):
         model.check()
+
+
+def test_a_guard_holds_under_the_values_given():
+    from cpsat.model import Guard
+
+    pick, order = Guard.pick("spot", "left"), Guard.order("a<b")
+    choices, orders = {"spot": "left"}, {"a<b": False}
+    assert pick.holds(choices, orders) and not (~pick).holds(choices, orders)
+    assert not pick.holds({"spot": "right"}, orders)
+    assert not order.holds(choices, orders) and (~order).holds(choices, orders)
+    assert order.holds(choices, {"a<b": True})
+
+
+def test_an_unset_literal_is_false_and_is_set_says_so():
+    from cpsat.model import Guard
+
+    pick, order = Guard.pick("spot", "left"), Guard.order("a<b")
+    assert not pick.holds({}, {}) and (~pick).holds({}, {})
+    assert not order.holds({}, {}) and (~order).holds({}, {})
+    assert not pick.is_set({}, {"spot": True}) and pick.is_set({"spot": "x"}, {})
+    assert not order.is_set({"a<b": "x"}, {}) and order.is_set({}, {"a<b": False})
