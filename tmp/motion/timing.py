@@ -260,11 +260,13 @@ def _as_config(q: Sequence[float] | np.ndarray) -> np.ndarray:
 
 
 def _path_bounds(dq: np.ndarray, limits: JointLimits) -> tuple[float, float]:
-    """The largest path velocity and acceleration the joint limits allow on the line."""
-    moving = np.abs(dq) > 0.0
-    m = np.abs(dq[moving])
-    sd_max = float(np.min(np.asarray(limits.velocity)[moving] / m))
-    sdd_max = float(np.min(np.asarray(limits.acceleration)[moving] / m))
+    """The largest path velocity and acceleration the joint limits allow on the line.
+
+    ``1 / max_i(|dq_i| / v_i)`` rather than ``min_i(v_i / |dq_i|)``: a joint that barely
+    moves (a subnormal ``dq_i``) must not overflow the quotient."""
+    m = np.abs(dq)
+    sd_max = 1.0 / float(np.max(m / np.asarray(limits.velocity)))
+    sdd_max = 1.0 / float(np.max(m / np.asarray(limits.acceleration)))
     return sd_max, sdd_max
 
 

@@ -276,3 +276,12 @@ def test_speed_cap_validation() -> None:
         tm.SpeedCap(0.25, (tm.tool_point(),), ((0, 0, 0), (1, 0, 1)))
     with pytest.raises(ValueError, match="positive"):
         tm.SpeedCap(0.0, (tm.tool_point(),))
+
+
+def test_a_joint_that_barely_moves_does_not_overflow_the_bounds() -> None:
+    # Found by hypothesis: a subnormal joint difference beside a real one.
+    qa = np.zeros(6)
+    qb = np.array([1.0, 1e-308, 0.0, 0.0, 0.0, 0.0])
+    expected = tm.trapezoid_time(qa, [1.0, 0, 0, 0, 0, 0], UR5E_LIMITS)
+    assert tm.trapezoid_time(qa, qb, UR5E_LIMITS) == pytest.approx(expected, rel=1e-12)
+    assert tm.time_segment(qa, qb, UR5E_LIMITS).duration == pytest.approx(expected, rel=0.01)
