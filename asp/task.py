@@ -22,13 +22,12 @@ from typing import Any
 import yaml
 
 from asp.errors import TaskFileError
+from asp.templates import DEFAULT_OPERATIONS, OPERATION_KINDS, WHERE, OperationTemplate
 
 SHAPES = ("dowel", "panel")
 SLOT_KINDS = ("socket", "corner", "edge")
 SLOT_RE = re.compile(r"^(socket|corner|edge)(?: ([a-z][a-z0-9_]*))?$")
 NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-OPERATION_KINDS = ("transfer", "move", "hold", "snap", "position_screw", "fasten_screw")
-WHERE = ("build_spot", "object", "any")
 AGENT_KINDS = ("human", "robot")
 
 Vec3 = tuple[float, float, float]
@@ -155,30 +154,6 @@ class AllowedPart:
 
     component: str
     hosts: tuple[str, ...]
-
-
-@dataclass(frozen=True)
-class OperationTemplate:
-    """Durations of one operation kind, optionally narrowed by what and where.
-
-    ``agents`` maps an agent kind or an agent name to seconds. ``joint`` marks
-    operations that need all the listed agents at once (for example a hold).
-    """
-
-    kind: str
-    agents: tuple[tuple[str, float], ...]
-    bracket: str | None = None
-    slot: str | None = None
-    component: str | None = None
-    where: str = "any"
-    joint: bool = False
-    source: str = ""
-
-    def specificity(self) -> int:
-        """How many filters the template sets; the most specific match wins."""
-        return sum(x is not None for x in (self.bracket, self.slot, self.component)) + (
-            self.where != "any"
-        )
 
 
 @dataclass(frozen=True)
@@ -712,8 +687,6 @@ def _parts(
 def _operations(
     r: _Reader, doc: Any, kinds: dict[str, ComponentKind], btypes: dict[str, BracketType]
 ) -> tuple[OperationTemplate, ...]:
-    from asp.defaults import DEFAULT_OPERATIONS
-
     if doc is None:
         return DEFAULT_OPERATIONS
     doc = r.mapping(doc, "operations")

@@ -41,7 +41,8 @@ from asp.sequence import HostCost, find_order
 from asp.status import OrderStatus
 from asp.task import load_task
 from cpsat import validate
-from tmp.operations import build_operations, human_idle_bound
+from tmp.bounds import human_idle_bound
+from tmp.operations import build_operations
 from tmp.outputs import waits_for
 from tmp.plans import rank, schedule_by_order, sequential_time
 from tmp.scene import load_scene
@@ -74,7 +75,7 @@ def solve_60(task, design, scene, time_limit: float) -> None:
     base = build_operations(task, design, scene)
     print(f"{task.name}: rank(top=1, time_limit={time_limit:g}): {wall:.1f} s wall", flush=True)
     print(
-        f"  human-side bound over all recipes (tmp.operations.human_idle_bound): "
+        f"  human-side bound over all recipes (tmp.bounds.human_idle_bound): "
         f"{human_idle_bound(base):.1f} s",
         flush=True,
     )

@@ -28,9 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-from asp.defaults import DEFAULT_OPERATIONS
 from asp.errors import AspError
 from asp.recipes import enumerate_recipes
+from asp.templates import DEFAULT_OPERATIONS
 from cpsat import SolveStatus, solve
 from tmp.errors import MotionError, SceneFileError
 from tmp.motion.cell import load_workcell

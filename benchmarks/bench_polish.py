@@ -25,7 +25,8 @@ from asp.design import derive_designs
 from asp.recipes import build_recipe
 from asp.task import load_task
 from cpsat import improve_windows, solve, validate
-from tmp.operations import build_operations, recipe_bound
+from tmp.bounds import recipe_bound
+from tmp.operations import build_operations
 from tmp.plans import _conflicts
 from tmp.scene import load_scene
 from tmp.sequence import greedy_for, in_order, plan_order, polish

@@ -19,8 +19,8 @@ from asp.recipes import build_recipe
 from asp.task import load_task
 from cpsat import solve, validate
 from cpsat.solve import DETERMINISTIC_UNITS_PER_SECOND
+from tmp.bounds import with_bound
 from tmp.operations import build_operations
-from tmp.plans import _with_bound
 from tmp.scene import load_scene
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -38,7 +38,7 @@ def main() -> None:
         joined = sorted({c.component for c in design.joined(b)})
         hosts[b] = "P_top" if t == "T" else "P_low" if t == "S90" else joined[0]
     recipe = build_recipe(design, hosts)
-    om = _with_bound(build_operations(task, design, load_scene(), recipe, anchors=("D_up_1",)))
+    om = with_bound(build_operations(task, design, load_scene(), recipe, anchors=("D_up_1",)))
     budget = DETERMINISTIC_UNITS_PER_SECOND * args.time_limit
     for w in (int(x) for x in args.workers.split(",")):
         t0 = time.perf_counter()

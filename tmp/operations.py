@@ -1,16 +1,22 @@
 """The operations model: a recipe's candidate operations, guarded by choices.
 
-This turns the physical model of DESIGN.md into a generic :class:`cpsat.SchedulingModel`
-that the scheduler takes without knowing furniture, plus :class:`OpInfo` records that
-keep each operation's furniture meaning (element, bracket, assembly, location) for
-graphs and reports. ``docs/operations.md`` states the model and its assumptions.
+This turns the physical model of ``docs/design.md`` (The physical model) into a generic
+:class:`cpsat.SchedulingModel` that the scheduler takes without knowing furniture, plus
+:class:`OpInfo` records that keep each operation's furniture meaning (element, bracket,
+assembly, location) for graphs and reports. ``docs/operations.md`` states the model and
+its assumptions. The model is only built here, never solved: its bounds are in
+:mod:`tmp.bounds`, the geometry of mating and flats in :mod:`tmp.mating`.
 
-Choices (CP-SAT decides them):
+Choices (CP-SAT decides them; ``docs/operations.md``, Choices):
 
+- ``host:X``: the component that hosts bracket X, when the recipe is not given;
 - ``anchor``: the element built in place in the object area; nothing moves it;
-- ``spot:E``: where element E is built: a build spot, ``object`` (exactly when E is the
-  anchor) or ``direct`` (an element hosting no bracket goes straight from storage: its
-  transfer is its move, counted once);
+- ``route:E``: whether an element that may host nothing is built at a spot or goes
+  straight from storage (``direct``: its transfer is its move, counted once);
+- ``parent:E``: with host choices, the neighbour that E's move follows;
+- ``approach:E``: the direction of E's move, when a slot open in several ways leaves a
+  choice (``docs/operations.md``, Mating);
+- the span ``spot:E``: which build spot E is built at, from one pool of spots;
 - order literals ``P<move:E``: neighbour placement P ends before E's move starts; the
   mating and holding rules are stated over them.
 """
@@ -21,15 +27,14 @@ import itertools
 import math
 from collections import defaultdict
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
-from functools import cache, cached_property
+from dataclasses import dataclass
+from functools import cached_property
 
-import networkx as nx
-
-from asp.design import Design
+from asp.design import Connection, Design
 from asp.geometry import object_direction
 from asp.recipes import Recipe
-from asp.task import OperationTemplate, Task, Vec3
+from asp.task import Task, Vec3
+from asp.templates import OperationTemplate
 from cpsat import (
     AfterOneOf,
     Agent,
@@ -37,26 +42,35 @@ from cpsat import (
     Choice,
     Forbidden,
     Guard,
-    IdleBefore,
     Operation,
     OrderLiteral,
     Precedence,
     Resource,
     SchedulingModel,
     Span,
-    solve,
 )
 from tmp.errors import TmpError
+from tmp.mating import (
+    SAME_DIRECTION_DEG,
+    HostCut,
+    Requirement,
+    admits,
+    clustered,
+    conflicting_pairs,
+    distinct,
+    flat_cuts,
+    flat_units,
+    fmt_direction,
+    fmt_directions,
+    host_pairs,
+    one_approach,
+    scaled,
+    with_members,
+)
 from tmp.scene import Scene
 
 SPOTS = "build_spots"
 """str: The resource that pools the scene's build spots (see assign_spots)."""
-
-MATING_TOLERANCE_DEG = 15.0
-"""float: Two insertion directions closer than this can be mated by one straight move."""
-
-SAME_DIRECTION_DEG = 1e-6
-"""float: Directions closer than this are one approach."""
 
 
 class OperationsError(TmpError):
@@ -72,7 +86,6 @@ class OpInfo:
     subtask: str  # "build:E" or "assembly:A"
     element: str  # the element built, moved, or (for assemblies) the host's element
     where: str  # build_spot, object
-    spot: str | None = None  # the build spot, for operations at one
     bracket: str | None = None
     assembly: str | None = None
     component: str | None = None  # the body transferred
@@ -90,14 +103,6 @@ class MatingRule:
     reason: str
     hosts: tuple[tuple[str, str], ...] = ()  # (bracket, host) under which it applies
     approach: str | None = None  # only when the element moves along this approach
-
-
-@dataclass(frozen=True)
-class HostCut:
-    """Hosts that may not all hold, and why (a flat that could not be joined)."""
-
-    hosts: tuple[tuple[str, str], ...]  # (bracket, host)
-    reason: str
 
 
 @dataclass(frozen=True)
@@ -210,18 +215,6 @@ def _options(t: OperationTemplate, scene: Scene) -> tuple[AgentOption, ...]:
     return tuple(AgentOption((a,), s) for a, s in usable)
 
 
-def _angle(a: Vec3, b: Vec3) -> float:
-    dot = sum(x * y for x, y in zip(a, b, strict=True))
-    na = math.sqrt(sum(x * x for x in a))
-    nb = math.sqrt(sum(x * x for x in b))
-    return math.degrees(math.acos(max(-1.0, min(1.0, dot / (na * nb)))))
-
-
-def _fmt(v: Vec3) -> str:
-    # round first so that a tiny negative never prints as -0.00
-    return "(" + ", ".join(f"{round(x, 2) + 0.0:+.2f}" for x in v) + ")"
-
-
 def assembly_id(bracket: str, component: str, attach_point: str) -> str:
     """The id of the assembly made at a connection: ``T1:D_1.top``."""
     return f"{bracket}:{component}.{attach_point}"
@@ -247,53 +240,318 @@ def build_operations(
     OperationsError
         When an operation has no template or the scene lacks the agents it needs.
     """
+    return _OperationsBuilder(task, design, scene, recipe, candidates, anchors).build()
+
+
+def _host_candidates(
+    design: Design, recipe: Recipe | None, candidates: dict[str, tuple[str, ...]] | None
+) -> dict[str, tuple[str, ...]]:
+    """Each bracket's possible hosts: the recipe's one, else ``candidates`` or every
+    component the bracket joins."""
     if recipe is not None:
-        cand = {b: (h,) for b, h in recipe.hosts}
-    else:
-        joined = {
-            b: tuple(sorted({c.component for c in design.joined(b)})) for b, _t in design.brackets
+        return {b: (h,) for b, h in recipe.hosts}
+    joined = {
+        b: tuple(sorted({c.component for c in design.joined(b)})) for b, _t in design.brackets
+    }
+    return {
+        b: tuple(candidates[b]) if candidates and b in candidates else joined[b] for b in joined
+    }
+
+
+class _OperationsBuilder:
+    """The operations model of one build_operations call, added family by family.
+
+    It holds what every family reads (the design's lookups, the host candidates, the
+    elements) and what they add to (the operations with their meaning, the choices,
+    precedences and forbidden sets). :meth:`build` adds the families in a fixed order,
+    which fixes the order of everything in the model.
+    """
+
+    def __init__(
+        self,
+        task: Task,
+        design: Design,
+        scene: Scene,
+        recipe: Recipe | None,
+        candidates: dict[str, tuple[str, ...]] | None,
+        anchors: tuple[str, ...] | None,
+    ) -> None:
+        self.task, self.design, self.scene, self.recipe = task, design, scene, recipe
+        self.cand = _host_candidates(design, recipe, candidates)
+        self.spots = [s.name for s in scene.build_spots]
+        components = [n for n, _k, _c in design.components]
+        self.kind_of = {n: k for n, k, _c in design.components}
+        self.config_of = {n: c for n, _k, c in design.components}
+        self.placements = {p.name: p for p in task.layout} if task.layout is not None else {}
+        self.configs = {c.name: c for c in task.configurations}
+        self.conn_slot = {
+            (c.bracket, c.component): (c.slot, c.attach_point) for c in design.connections
         }
-        cand = {
-            b: tuple(candidates[b]) if candidates and b in candidates else joined[b] for b in joined
+        self.may_host = {
+            e: [b for b, _t in design.brackets if e in self.cand[b]] for e in components
         }
-    spots = [s.name for s in scene.build_spots]
-    elements = [n for n, _k, _c in design.components]
-    kind_of = {n: k for n, k, _c in design.components}
-    placements = {p.name: p for p in task.layout} if task.layout is not None else {}
-    config_of = {n: c for n, _k, c in design.components}
-    configs = {c.name: c for c in task.configurations}
-    conn_slot = {(c.bracket, c.component): (c.slot, c.attach_point) for c in design.connections}
-    may_host = {e: [b for b, _t in design.brackets if e in cand[b]] for e in elements}
-    # Components that share one slot are joined at a build spot and placed as one flat
-    # (docs/operations.md, Flats): from here on "element" means a solo component or a
-    # flat, named by its base; members of a flat keep their own transfers and builds.
-    unit_of = flat_units(design)
-    members: dict[str, list[str]] = defaultdict(list)
-    for e in elements:
-        members[unit_of.get(e, e)].append(e)
-    elements = [e for e in elements if e in members]
+        # Components that share one slot are joined at a build spot and placed as one flat
+        # (docs/operations.md, Flats): from here on "element" means a solo component or a
+        # flat, named by its base; members of a flat keep their own transfers and builds.
+        self.unit_of = flat_units(design)
+        self.members: dict[str, list[str]] = defaultdict(list)
+        for e in components:
+            self.members[self.unit(e)].append(e)
+        self.elements = [e for e in components if e in self.members]
+        # A flat is built at a spot: it is never the anchor.
+        self.anchor_options = tuple(
+            e
+            for e in (anchors if anchors is not None else self.elements)
+            if self.members.get(e) == [e]
+        )
+        if not self.anchor_options:
+            raise OperationsError(
+                "no element may be the anchor: "
+                + (
+                    f"{', '.join(anchors or ())} are parts of flats (joined at a spot, never the anchor)"
+                    if anchors is not None
+                    else "every component is part of a flat"
+                )
+            )
+        # What the families add to, in the model's order.
+        self.ops: list[Operation] = []
+        self.info: list[OpInfo] = []
+        self.prec: list[Precedence] = []
+        self.after: list[AfterOneOf] = []
+        self.choices: list[Choice] = []
+        self.forbidden: list[Forbidden] = []
+        self.spans: list[Span] = []
+        self.orders: dict[str, OrderLiteral] = {}
+        self.build_zones: list[str] = []
+        self.asm_infos: list[AssemblyInfo] = []
+        self.mating: list[MatingRule] = []
+        self.cuts: list[HostCut] = []
+        # What later families read of earlier ones.
+        self.placed: dict[str, list[str]] = defaultdict(list)  # element -> ops putting it in place
+        self.bodies: dict[tuple[str, str], str] = {}  # (component, spot|object) -> its transfer
+        self.bracket_snaps: dict[str, list[str]] = defaultdict(list)  # bracket -> snaps on a host
+        self.requirements: dict[str, list[Requirement]] = defaultdict(list)  # mover -> its needs
+        # flat -> (bracket, host, component, the component's insertion directions)
+        self.inner: dict[str, list[tuple[str, str, str, tuple[Vec3, ...]]]] = defaultdict(list)
+        self.neighbours: dict[str, set[str]] = defaultdict(set)
 
-    def unit(c: str) -> str:
-        return unit_of.get(c, c)
+    def build(self) -> OperationsModel:
+        """Add the families in a fixed order, which fixes the order of everything in the model."""
+        self.add_host_choices()
+        self.add_anchor_choice()
+        for e in self.elements:
+            self.add_build(e)
+        for conn in self.design.connections:
+            self.add_assembly(conn)
+        self.add_flat_cuts()
+        self.add_neighbour_rules()
+        self.add_mating_rules()
+        return self.result()
 
-    ops: list[Operation] = []
-    info: list[OpInfo] = []
-    prec: list[Precedence] = []
-    after: list[AfterOneOf] = []
-    choices: list[Choice] = []
-    forbidden: list[Forbidden] = []
-    spans: list[Span] = []
-    orders: dict[str, OrderLiteral] = {}
+    # ------------------------------------------------------------------ helpers
 
-    def add(op: Operation, meaning: OpInfo) -> str:
-        ops.append(op)
-        info.append(meaning)
+    def unit(self, c: str) -> str:
+        """The element a component is placed with: its flat's base, or itself."""
+        return self.unit_of.get(c, c)
+
+    def hosting(self, x: str, h: str) -> tuple[Guard, ...]:
+        """The guard "H hosts X": nothing when the host is fixed."""
+        return (Guard.pick(f"host:{x}", h),) if len(self.cand[x]) > 1 else ()
+
+    def durations(self, kind: str, where: str, **filters: str | None) -> tuple[AgentOption, ...]:
+        """The agent options of an operation, from its most specific template."""
+        return _options(template_for(self.task, kind, where, **filters), self.scene)
+
+    def literal(self, p: str, e: str) -> Guard:
+        """The order literal "placement P ends before E moves", declared on first use."""
+        name = f"{p}<move:{e}"
+        if name not in self.orders:
+            self.orders[name] = OrderLiteral(name, p, f"move:{e}")
+        return Guard.order(name)
+
+    def add(
+        self,
+        op: Operation,
+        subtask: str,
+        element: str,
+        where: str,
+        *,
+        label: str,
+        bracket: str | None = None,
+        assembly: str | None = None,
+        component: str | None = None,
+        screw: str | None = None,
+        host: str | None = None,
+    ) -> str:
+        """Append an operation and its :class:`OpInfo` (same id and kind); returns its id."""
+        self.ops.append(op)
+        self.info.append(
+            OpInfo(
+                op.id,
+                op.kind,
+                subtask,
+                element,
+                where,
+                bracket=bracket,
+                assembly=assembly,
+                component=component,
+                screw=screw,
+                label=label,
+                host=host,
+            )
+        )
         return op.id
 
-    def durations(kind: str, where: str, **filters: str | None) -> tuple[AgentOption, ...]:
-        return _options(template_for(task, kind, where, **filters), scene)
+    # ------------------------------------------------------------------ choices
+
+    def add_host_choices(self) -> None:
+        """Each bracket with several possible hosts gets one choice ``host:X``, in bracket order."""
+        for x in sorted(self.cand):
+            if len(self.cand[x]) > 1:
+                self.choices.append(Choice(f"host:{x}", self.cand[x]))
+
+    def add_anchor_choice(self) -> None:
+        """Exactly one element is the anchor: one of those allowed that is not a flat."""
+        self.choices.append(Choice("anchor", self.anchor_options))
+
+    def add_route_choice(self, e: str) -> tuple[Guard, ...]:
+        """Only an element hosting nothing may go direct (``route:E``); returns its spot guard."""
+        forced = len(self.members[e]) > 1 or any(len(self.cand[x]) == 1 for x in self.may_host[e])
+        if forced:
+            return ()
+        # An element that may host nothing may go straight from storage: that transfer is
+        # its move, counted once.
+        self.choices.append(Choice(f"route:{e}", ("spot", "direct")))
+        for x in self.may_host[e]:
+            self.forbidden.append(
+                Forbidden(
+                    (Guard.pick(f"route:{e}", "direct"), *self.hosting(x, e)),
+                    f"{e} hosts {x}, so it is built at a spot",
+                )
+            )
+        return (Guard.pick(f"route:{e}", "spot"),)
+
+    # ------------------------------------------------------------ build sub-tasks
+
+    def add_build(self, e: str) -> None:
+        """E is built at a spot, or in the object exactly when it is the anchor, before it moves."""
+        is_anchor = Guard.pick("anchor", e)
+        may_anchor = e in self.anchor_options
+        route = self.add_route_choice(e)
+        variants = [("spot", (*((~is_anchor,) if may_anchor else ()), *route))]
+        if may_anchor:
+            variants.append(("object", (is_anchor,)))
+        ends = [op for loc, g in variants for op in self.add_build_at(e, loc, g)]
+        move = self.add_move(e, ends)
+        if not self.scene.fixtures_hold:
+            self.add_hold(e, move)
+
+    def add_build_at(self, e: str, loc: str, g: tuple[Guard, ...]) -> list[str]:
+        """Each member's body and brackets are built at ``loc``; returns what the move waits for."""
+        where = "object" if loc == "object" else "build_spot"
+        # While one element holds a spot nothing else is built there, so the zone of
+        # "the spot where E is built" is E's own zone build:E.
+        zone = "object" if loc == "object" else f"build:{e}"
+        if zone != "object":
+            self.build_zones.append(zone)
+        starts: list[str] = []
+        ends: list[str] = []
+        for m in self.members[e]:
+            body = self.add_body_transfer(e, m, loc, where, zone, g)
+            starts.append(body)
+            ends.append(body)
+            for x in self.may_host[m]:
+                tx, snap, fastens = self.add_bracket_build(x, m, loc, where, zone, g)
+                starts.append(tx)
+                ends += [snap, *fastens]
+        if loc == "spot" and self.spots:
+            self.add_span(e, starts, g)
+        return ends
+
+    def add_body_transfer(
+        self, e: str, m: str, loc: str, where: str, zone: str, g: tuple[Guard, ...]
+    ) -> str:
+        """A member's body comes from storage to its element's build; in the object it is placed."""
+        body = self.add(
+            Operation(
+                f"transfer:{m}@{loc}",
+                "transfer",
+                self.durations("transfer", where, component=self.kind_of[m]),
+                ("storage", zone),
+                g,
+                f"transfer {m}",
+            ),
+            f"build:{m}",
+            m,
+            where,
+            component=m,
+            label=f"transfer {m}",
+        )
+        self.bodies[(m, loc)] = body
+        if loc == "object":
+            self.placed[e].append(body)
+        return body
+
+    def add_bracket_build(
+        self, x: str, m: str, loc: str, where: str, zone: str, g: tuple[Guard, ...]
+    ) -> tuple[str, str, list[str]]:
+        """Bracket X is snapped on host M once both are there, then screwed, whenever M hosts X."""
+        btype = self.design.type_of(x)
+        slot, _ap = self.conn_slot[(x, m)]
+        gx = (*g, *self.hosting(x, m))
+        at = f"{m}/{loc}"
+        tx = self.add(
+            Operation(
+                f"transfer:{x}@{at}",
+                "transfer",
+                self.durations("transfer", where, bracket=btype, slot=slot),
+                ("storage", zone),
+                gx,
+                f"transfer {x}",
+            ),
+            f"build:{m}",
+            m,
+            where,
+            bracket=x,
+            label=f"transfer {x}",
+        )
+        snap = self.add(
+            Operation(
+                f"snap:{x}@{at}",
+                "snap",
+                self.durations("snap", where, bracket=btype, slot=slot, component=self.kind_of[m]),
+                (zone,),
+                gx,
+                f"snap {x}",
+            ),
+            f"build:{m}",
+            m,
+            where,
+            bracket=x,
+            label=f"snap {x} on {m}",
+        )
+        self.bracket_snaps[x].append(snap)
+        self.prec += [
+            Precedence(
+                self.bodies[(m, loc)], snap, reason=f"{m} is there before {x} is snapped on"
+            ),
+            Precedence(tx, snap),
+        ]
+        fastens = self.add_screws(
+            x,
+            f"@{at}",
+            where,
+            zone,
+            gx,
+            (btype, slot, self.kind_of[m]),
+            (f"build:{m}", m, x, None),
+            f"in {x}",
+            snap,
+        )
+        return tx, snap, fastens
 
     def add_screws(
+        self,
         prefix: str,
         suffix: str,
         where: str,
@@ -305,42 +563,38 @@ def build_operations(
         snap: str,
         host: str | None = None,
     ) -> list[str]:
-        """Position and fasten each screw of one connection, after its snap; the screws
-        of one connection are interchangeable, so they go in order (a sound symmetry
-        break). Returns the fasten operations."""
+        """Screws follow the snap, each positioned then fastened, in order; returns the fastens."""
         btype, slot, kind = what
         subtask, element, bracket, assembly = owner
+        # The screws of one connection are interchangeable: taking them in order is a sound
+        # symmetry break.
         fastens: list[str] = []
-        for k, screw in enumerate(_screws(task, btype, slot), 1):
+        for k, screw in enumerate(_screws(self.task, btype, slot), 1):
             ids = (f"position:{prefix}:{k}{suffix}", f"fasten:{prefix}:{k}{suffix}")
             for op_id, op_kind, verb in zip(
                 ids, ("position_screw", "fasten_screw"), ("position", "fasten"), strict=True
             ):
-                add(
+                self.add(
                     Operation(
                         op_id,
                         op_kind,
-                        durations(op_kind, where, bracket=btype, slot=slot, component=kind),
+                        self.durations(op_kind, where, bracket=btype, slot=slot, component=kind),
                         (zone,),
                         guard,
                         f"{verb} {screw}",
                     ),
-                    OpInfo(
-                        op_id,
-                        op_kind,
-                        subtask,
-                        element,
-                        where,
-                        bracket=bracket,
-                        assembly=assembly,
-                        screw=screw,
-                        host=host,
-                        label=f"{verb} {screw} {place}",
-                    ),
+                    subtask,
+                    element,
+                    where,
+                    bracket=bracket,
+                    assembly=assembly,
+                    screw=screw,
+                    host=host,
+                    label=f"{verb} {screw} {place}",
                 )
-            prec.extend([Precedence(snap, ids[0]), Precedence(ids[0], ids[1])])
+            self.prec.extend([Precedence(snap, ids[0]), Precedence(ids[0], ids[1])])
             if k > 1:
-                prec.extend(
+                self.prec.extend(
                     [
                         Precedence(f"position:{prefix}:{k - 1}{suffix}", ids[0]),
                         Precedence(f"fasten:{prefix}:{k - 1}{suffix}", ids[1]),
@@ -349,401 +603,292 @@ def build_operations(
             fastens.append(ids[1])
         return fastens
 
-    def hosting(x: str, h: str) -> tuple[Guard, ...]:
-        """The guard "H hosts X": nothing when the host is fixed."""
-        return (Guard.pick(f"host:{x}", h),) if len(cand[x]) > 1 else ()
-
-    for x in sorted(cand):
-        if len(cand[x]) > 1:
-            choices.append(Choice(f"host:{x}", cand[x]))
-    # A flat is built at a spot: it is never the anchor.
-    anchor_options = tuple(
-        e for e in (anchors if anchors is not None else elements) if members.get(e) == [e]
-    )
-    if not anchor_options:
-        raise OperationsError(
-            "no element may be the anchor: "
-            + (
-                f"{', '.join(anchors or ())} are parts of flats (joined at a spot, never the anchor)"
-                if anchors is not None
-                else "every component is part of a flat"
+    def add_span(self, e: str, starts: Sequence[str], g: tuple[Guard, ...]) -> None:
+        """E holds a build spot of the pool from its first transfer until its move."""
+        self.spans.append(
+            Span(
+                f"spot:{e}",
+                tuple(starts),
+                (f"move:{e}",),
+                (SPOTS,),
+                g,
+                f"a build spot holds {e} from its first transfer until it moves",
             )
         )
-    choices.append(Choice("anchor", anchor_options))
 
-    # ------------------------------------------------------------- build sub-tasks
-    # An element is built at a build spot (the span below picks which) or, as the
-    # anchor, in the object. While one element holds a spot nothing else is built
-    # there, so the zone of "the spot where E is built" is E's own zone build:E.
-    placed: dict[str, list[str]] = defaultdict(list)  # element -> ops that put it in place
-    bodies: dict[tuple[str, str], str] = {}  # (component, spot|object) -> its transfer
-    bracket_snaps: dict[str, list[str]] = defaultdict(list)  # bracket -> its snaps on a host
-    build_zones: list[str] = []
-    for e in elements:
-        kind = kind_of[e]
-        is_anchor = Guard.pick("anchor", e)
-        variants: list[tuple[str, tuple[Guard, ...]]] = [
-            ("spot", (~is_anchor,) if e in anchor_options else ())
-        ]
-        if e in anchor_options:
-            variants.append(("object", (is_anchor,)))
-        forced = len(members[e]) > 1 or any(len(cand[x]) == 1 for x in may_host[e])
-        if not forced:
-            # An element that may host nothing may go straight from storage: that
-            # transfer is its move, counted once.
-            choices.append(Choice(f"route:{e}", ("spot", "direct")))
-            variants[0] = ("spot", (*variants[0][1], Guard.pick(f"route:{e}", "spot")))
-            for x in may_host[e]:
-                forbidden.append(
-                    Forbidden(
-                        (Guard.pick(f"route:{e}", "direct"), *hosting(x, e)),
-                        f"{e} hosts {x}, so it is built at a spot",
-                    )
-                )
-        ends: list[str] = []
-        for loc, g in variants:
-            where = "object" if loc == "object" else "build_spot"
-            zone = "object" if loc == "object" else f"build:{e}"
-            if zone != "object":
-                build_zones.append(zone)
-            starts: list[str] = []
-            for m in members[e]:
-                mkind = kind_of[m]
-                body = add(
-                    Operation(
-                        f"transfer:{m}@{loc}",
-                        "transfer",
-                        durations("transfer", where, component=mkind),
-                        ("storage", zone),
-                        g,
-                        f"transfer {m}",
-                    ),
-                    OpInfo(
-                        f"transfer:{m}@{loc}",
-                        "transfer",
-                        f"build:{m}",
-                        m,
-                        where,
-                        component=m,
-                        label=f"transfer {m}",
-                    ),
-                )
-                bodies[(m, loc)] = body
-                if loc == "object":
-                    placed[e].append(body)
-                starts.append(body)
-                ends.append(body)
-                for x in may_host[m]:
-                    btype = design.type_of(x)
-                    slot, _ap = conn_slot[(x, m)]
-                    gx = (*g, *hosting(x, m))
-                    at = f"{m}/{loc}"
-                    tx = add(
-                        Operation(
-                            f"transfer:{x}@{at}",
-                            "transfer",
-                            durations("transfer", where, bracket=btype, slot=slot),
-                            ("storage", zone),
-                            gx,
-                            f"transfer {x}",
-                        ),
-                        OpInfo(
-                            f"transfer:{x}@{at}",
-                            "transfer",
-                            f"build:{m}",
-                            m,
-                            where,
-                            bracket=x,
-                            label=f"transfer {x}",
-                        ),
-                    )
-                    starts.append(tx)
-                    snap = add(
-                        Operation(
-                            f"snap:{x}@{at}",
-                            "snap",
-                            durations("snap", where, bracket=btype, slot=slot, component=mkind),
-                            (zone,),
-                            gx,
-                            f"snap {x}",
-                        ),
-                        OpInfo(
-                            f"snap:{x}@{at}",
-                            "snap",
-                            f"build:{m}",
-                            m,
-                            where,
-                            bracket=x,
-                            label=f"snap {x} on {m}",
-                        ),
-                    )
-                    bracket_snaps[x].append(snap)
-                    prec += [
-                        Precedence(body, snap, reason=f"{m} is there before {x} is snapped on"),
-                        Precedence(tx, snap),
-                    ]
-                    ends.append(snap)
-                    ends += add_screws(
-                        x,
-                        f"@{at}",
-                        where,
-                        zone,
-                        gx,
-                        (btype, slot, mkind),
-                        (f"build:{m}", m, x, None),
-                        f"in {x}",
-                        snap,
-                    )
-            if loc == "spot" and spots:
-                spans.append(
-                    Span(
-                        f"spot:{e}",
-                        tuple(starts),
-                        (f"move:{e}",),
-                        (SPOTS,),
-                        g,
-                        f"a build spot holds {e} from its first transfer until it moves",
-                    )
-                )
-        mg = (~is_anchor,) if e in anchor_options else ()
-        move = add(
+    def _not_anchor(self, e: str) -> tuple[Guard, ...]:
+        """The guard "E is not the anchor": nothing when it never is."""
+        return (~Guard.pick("anchor", e),) if e in self.anchor_options else ()
+
+    def add_move(self, e: str, ends: Sequence[str]) -> str:
+        """E moves into the object after its build, unless it is the anchor; returns the move."""
+        move = self.add(
             Operation(
                 f"move:{e}",
                 "move",
-                durations("move", "object", component=kind),
+                self.durations("move", "object", component=self.kind_of[e]),
                 ("object",),
-                mg,
+                self._not_anchor(e),
                 f"move {e}",
             ),
-            OpInfo(
-                f"move:{e}",
-                "move",
-                f"build:{e}",
-                e,
-                "object",
-                label=f"move {_with(e, members[e])} into the object",
-            ),
+            f"build:{e}",
+            e,
+            "object",
+            label=f"move {with_members(e, self.members[e])} into the object",
         )
-        placed[e].append(move)
-        prec += [Precedence(b, move, reason=f"{e} is built before it moves") for b in ends]
-        if not scene.fixtures_hold:
-            add(
-                Operation(
-                    f"hold:{e}",
-                    "hold",
-                    durations("hold", "object", component=kind),
-                    ("object",),
-                    mg,
-                    f"hold {e}",
-                ),
-                OpInfo(
-                    f"hold:{e}",
-                    "hold",
-                    f"build:{e}",
-                    e,
-                    "object",
-                    label=f"robot holds {e} while it is fixed",
-                ),
-            )
-            prec.append(
-                # The robot does not let go between placing the element and holding it.
-                Precedence(
-                    move, f"hold:{e}", reason=f"the robot holds {e} as it places it", max_lag=0.0
-                )
-            )
+        self.placed[e].append(move)
+        self.prec += [Precedence(b, move, reason=f"{e} is built before it moves") for b in ends]
+        return move
 
-    def literal(p: str, e: str) -> Guard:
-        name = f"{p}<move:{e}"
-        if name not in orders:
-            orders[name] = OrderLiteral(name, p, f"move:{e}")
-        return Guard.order(name)
+    def add_hold(self, e: str, move: str) -> None:
+        """The robot holds a moved element while it is fixed, from the move's end with no lag."""
+        self.add(
+            Operation(
+                f"hold:{e}",
+                "hold",
+                self.durations("hold", "object", component=self.kind_of[e]),
+                ("object",),
+                self._not_anchor(e),
+                f"hold {e}",
+            ),
+            f"build:{e}",
+            e,
+            "object",
+            label=f"robot holds {e} while it is fixed",
+        )
+        self.prec.append(
+            Precedence(
+                move, f"hold:{e}", reason=f"the robot holds {e} as it places it", max_lag=0.0
+            )
+        )
 
-    # ---------------------------------------------------------- assembly sub-tasks
-    # A connection of bracket X to component C is an assembly unless C hosts X.
-    asm_infos: list[AssemblyInfo] = []
-    requirements: dict[str, list[_Requirement]] = defaultdict(list)
-    # flat -> (bracket, host, component, the component's insertion directions)
-    inner: dict[str, list[tuple[str, str, str, tuple[Vec3, ...]]]] = defaultdict(list)
-    for conn in design.connections:
+    # --------------------------------------------------------- assembly sub-tasks
+
+    def add_assembly(self, conn: Connection) -> None:
+        """A connection whose component may not host its bracket becomes an assembly sub-task."""
         x, c = conn.bracket, conn.component
-        others = [h for h in cand[x] if h != c]
+        others = tuple(h for h in self.cand[x] if h != c)
         if not others:
-            continue
+            return
         aid = assembly_id(x, c, conn.attach_point)
-        directions: tuple[Vec3, ...] = ()
-        if c in placements:
-            spec = next(
-                s for s in configs[config_of[c]].attach if s.attach_point == conn.attach_point
-            )
-            directions = tuple(object_direction(placements[c], d) for d in spec.insertions)
-        fixed_host = others[0] if len(cand[x]) == 1 else None
-        asm_infos.append(
+        directions = self._directions(c, conn.attach_point)
+        fixed_host = others[0] if len(self.cand[x]) == 1 else None
+        self.asm_infos.append(
             AssemblyInfo(aid, x, conn.slot, fixed_host, c, conn.attach_point, directions)
         )
-        btype = design.type_of(x)
-        kind = kind_of[c]
-        if all(unit(h) != unit(c) for h in others):
-            ga = (~Guard.pick(f"host:{x}", c),) if c in cand[x] and len(cand[x]) > 1 else ()
-            variants_a = [("", others, ga)]
+        if all(self.unit(h) != self.unit(c) for h in others):
+            ga = (
+                (~Guard.pick(f"host:{x}", c),)
+                if c in self.cand[x] and len(self.cand[x]) > 1
+                else ()
+            )
+            candidates = [("", others, ga)]
         else:
-            # Some host is in c's flat (the assembly is made at its spot), some may not
-            # be: one candidate operation per host.
-            variants_a = [(f"@{h}", [h], hosting(x, h)) for h in others]
-        for suffix, hosts, ga in variants_a:
+            # Some host is in c's flat (the assembly is made at its spot), some may not be:
+            # one candidate operation per host.
+            candidates = [(f"@{h}", (h,), self.hosting(x, h)) for h in others]
+        for suffix, hosts, ga in candidates:
             owner = fixed_host or (hosts[0] if suffix else c)
-            inside = unit(hosts[0]) == unit(c)
-            where = "build_spot" if inside else "object"
-            zone = f"build:{unit(c)}" if inside else "object"
-            snap = add(
-                Operation(
-                    f"snap:{aid}{suffix}",
-                    "snap",
-                    durations("snap", where, bracket=btype, slot=conn.slot, component=kind),
-                    (zone,),
-                    ga,
-                    f"snap {aid}",
-                ),
-                OpInfo(
-                    f"snap:{aid}{suffix}",
-                    "snap",
-                    f"assembly:{aid}",
-                    owner,
-                    where,
-                    bracket=x,
-                    assembly=aid,
-                    label=f"snap {c}.{conn.attach_point} into {x}"
-                    + (" at the spot" if inside else ""),
-                    host=hosts[0] if suffix else None,
-                ),
+            joint = _Joint(conn, aid, suffix, hosts, ga, owner, directions)
+            if self.unit(hosts[0]) == self.unit(c):
+                self.add_joint_at_spot(joint)
+            else:
+                self.add_joint_in_object(joint)
+
+    def _directions(self, c: str, attach_point: str) -> tuple[Vec3, ...]:
+        """``c``'s insertion directions at an attach point, object frame; () without a layout."""
+        if c not in self.placements:
+            return ()
+        spec = next(
+            s for s in self.configs[self.config_of[c]].attach if s.attach_point == attach_point
+        )
+        return tuple(object_direction(self.placements[c], d) for d in spec.insertions)
+
+    def add_joint_at_spot(self, j: _Joint) -> None:
+        """An assembly in a flat is made at its spot, after both members come, before it moves."""
+        x, c, h = j.conn.bracket, j.conn.component, j.hosts[0]
+        e = self.unit(c)
+        zone = f"build:{e}"
+        snap = self.add_assembly_snap(j, "build_spot", zone, inside=True)
+        self.prec += [
+            Precedence(self.bodies[(c, "spot")], snap, reason=f"{c} is at the spot"),
+            Precedence(self.bodies[(h, "spot")], snap, reason=f"{h} is at the spot"),
+            *self._after_bracket_build(j, snap),
+        ]
+        fastens = self.add_assembly_screws(j, "build_spot", zone, snap)
+        self.prec += [
+            Precedence(b, f"move:{e}", reason=f"{e} is joined before it moves")
+            for b in (snap, *fastens)
+        ]
+        self.inner[e].append((x, h, c, j.directions))
+
+    def add_joint_in_object(self, j: _Joint) -> None:
+        """An assembly in the object is made once both elements are placed, by the later's move."""
+        x, c = j.conn.bracket, j.conn.component
+        snap = self.add_assembly_snap(j, "object", "object", inside=False)
+        for p in self.placed[self.unit(c)]:
+            self.prec.append(
+                Precedence(p, snap, reason=f"{c} is in place before {j.aid} is snapped")
             )
-            if inside:
-                h = hosts[0]
-                e = unit(c)
-                prec += [
-                    Precedence(bodies[(c, "spot")], snap, reason=f"{c} is at the spot"),
-                    Precedence(bodies[(h, "spot")], snap, reason=f"{h} is at the spot"),
-                    *(
-                        Precedence(b, snap, reason=f"{x} is on its host before {aid}")
-                        for b in bracket_snaps[x]
-                    ),
-                ]
-                fastens = add_screws(
-                    aid,
-                    suffix,
-                    "build_spot",
-                    zone,
-                    ga,
-                    (btype, conn.slot, kind),
-                    (f"assembly:{aid}", owner, x, aid),
-                    f"at {aid}",
-                    snap,
-                    h,
-                )
-                prec += [
-                    Precedence(b, f"move:{e}", reason=f"{e} is joined before it moves")
-                    for b in (snap, *fastens)
-                ]
-                inner[e].append((x, h, c, directions))
-                continue
-            for p in placed[unit(c)]:
-                prec.append(Precedence(p, snap, reason=f"{c} is in place before {aid} is snapped"))
-            for h in hosts:
-                for p in placed[unit(h)]:
-                    prec.append(
-                        Precedence(
-                            p,
-                            snap,
-                            hosting(x, h),
-                            reason=f"{h} is in place before {aid} is snapped",
-                        )
+        for h in j.hosts:
+            for p in self.placed[self.unit(h)]:
+                self.prec.append(
+                    Precedence(
+                        p,
+                        snap,
+                        self.hosting(x, h),
+                        reason=f"{h} is in place before {j.aid} is snapped",
                     )
-            prec += [
-                Precedence(b, snap, reason=f"{x} is on its host before {aid}")
-                for b in bracket_snaps[x]
-            ]
-            add_screws(
-                aid,
-                suffix,
-                "object",
-                "object",
-                ga,
-                (btype, conn.slot, kind),
-                (f"assembly:{aid}", owner, x, aid),
-                f"at {aid}",
-                snap,
-                hosts[0] if suffix else None,
-            )
-            # The move that makes the assembly: the host's or the component's, whichever
-            # is later.
-            for h in hosts:
-                g = hosting(x, h)
-                for mover, other, sign in ((unit(c), unit(h), 1.0), (unit(h), unit(c), -1.0)):
-                    if not scene.fixtures_hold:
-                        for p in placed[other]:
-                            prec.append(
-                                Precedence(
-                                    f"hold:{mover}",
-                                    snap,
-                                    (*g, literal(p, mover)),
-                                    reason=f"{mover}'s move makes {aid}",
-                                )
-                            )
-                    if directions:
-                        ds = tuple(_scaled(d, sign) for d in directions)
-                        requirements[mover].append(_Requirement(ds, other, g, aid))
-
-    # A flat is joined at its spot in some order in which every member moves onto the
-    # members there along one approach: host choices that leave none are forbidden.
-    cuts: list[HostCut] = []
-    for e in elements:
-        if len(members[e]) > 1:
-            # the brackets that join two members, whichever their hosts
-            joining = {
-                x
-                for x, _t in design.brackets
-                if len({c.component for c in design.joined(x) if unit(c.component) == e}) > 1
-            }
-            cuts += _flat_cuts(e, members[e], inner[e], cand, joining)
-    for cut in cuts:
-        guards = tuple(Guard.pick(f"host:{x}", h) for x, h in cut.hosts if len(cand[x]) > 1)
-        # With its hosts fixed, a cut rules out every anchor: no schedule at all.
-        for g in [guards] if guards else [(Guard.pick("anchor", a),) for a in anchor_options]:
-            forbidden.append(Forbidden(g, cut.reason))
-
-    # ---------------------------------------------- moves after a neighbour, mating
-    neighbours: dict[str, set[str]] = defaultdict(set)
-    shared: dict[tuple[str, str], list[str]] = defaultdict(list)
-    for x, hs in cand.items():
-        comps = sorted({unit(c.component) for c in design.joined(x)})
-        for h in map(unit, hs):
-            for c in comps:
-                if c != h:
-                    neighbours[h].add(c)
-                    neighbours[c].add(h)
-        for i, a in enumerate(comps):
-            for b in comps[i + 1 :]:
-                shared[(a, b)].append(x)
-                shared[(b, a)].append(x)
-    fixed = all(len(h) == 1 for h in cand.values())
-    for e in elements:
-        ns = sorted(neighbours[e])
-        if not ns:
-            continue
-        if fixed:
-            after.append(
-                AfterOneOf(
-                    f"move:{e}",
-                    tuple(p for n in ns for p in placed[n]),
-                    reason=f"{e} moves after at least one neighbour is in place",
                 )
+        self.prec += self._after_bracket_build(j, snap)
+        self.add_assembly_screws(j, "object", "object", snap)
+        self.add_mover_rules(j, snap)
+
+    def add_assembly_snap(self, j: _Joint, where: str, zone: str, inside: bool) -> str:
+        """The snap of one assembly candidate, in ``zone`` under the candidate's host guard."""
+        x, c = j.conn.bracket, j.conn.component
+        return self.add(
+            Operation(
+                f"snap:{j.aid}{j.suffix}",
+                "snap",
+                self.durations(
+                    "snap",
+                    where,
+                    bracket=self.design.type_of(x),
+                    slot=j.conn.slot,
+                    component=self.kind_of[c],
+                ),
+                (zone,),
+                j.guard,
+                f"snap {j.aid}",
+            ),
+            f"assembly:{j.aid}",
+            j.owner,
+            where,
+            bracket=x,
+            assembly=j.aid,
+            label=f"snap {c}.{j.conn.attach_point} into {x}" + (" at the spot" if inside else ""),
+            host=j.host,
+        )
+
+    def _after_bracket_build(self, j: _Joint, snap: str) -> list[Precedence]:
+        """The bracket is on its host (every candidate snap of its build) before ``snap``."""
+        x = j.conn.bracket
+        return [
+            Precedence(b, snap, reason=f"{x} is on its host before {j.aid}")
+            for b in self.bracket_snaps[x]
+        ]
+
+    def add_assembly_screws(self, j: _Joint, where: str, zone: str, snap: str) -> list[str]:
+        """The screws of one assembly candidate, after its snap; returns the fastens."""
+        x, c = j.conn.bracket, j.conn.component
+        return self.add_screws(
+            j.aid,
+            j.suffix,
+            where,
+            zone,
+            j.guard,
+            (self.design.type_of(x), j.conn.slot, self.kind_of[c]),
+            (f"assembly:{j.aid}", j.owner, x, j.aid),
+            f"at {j.aid}",
+            snap,
+            j.host,
+        )
+
+    def add_mover_rules(self, j: _Joint, snap: str) -> None:
+        """The later of the two moves makes the assembly: its mover holds and needs its approach."""
+        x, c = j.conn.bracket, j.conn.component
+        # The move that makes the assembly: the host's or the component's, whichever is
+        # later.
+        for h in j.hosts:
+            g = self.hosting(x, h)
+            for mover, other, sign in (
+                (self.unit(c), self.unit(h), 1.0),
+                (self.unit(h), self.unit(c), -1.0),
+            ):
+                if not self.scene.fixtures_hold:
+                    for p in self.placed[other]:
+                        self.prec.append(
+                            Precedence(
+                                f"hold:{mover}",
+                                snap,
+                                (*g, self.literal(p, mover)),
+                                reason=f"{mover}'s move makes {j.aid}",
+                            )
+                        )
+                if j.directions:
+                    ds = tuple(scaled(d, sign) for d in j.directions)
+                    self.requirements[mover].append(Requirement(ds, other, g, j.aid))
+
+    # ------------------------------------------------------ rules over the moves
+
+    def add_flat_cuts(self) -> None:
+        """Host choices under which a flat cannot be joined at its spot are forbidden."""
+        for e in self.elements:
+            if len(self.members[e]) > 1:
+                joining = self._joining(e)
+                self.cuts += flat_cuts(e, self.members[e], self.inner[e], self.cand, joining)
+        for cut in self.cuts:
+            guards = tuple(
+                Guard.pick(f"host:{x}", h) for x, h in cut.hosts if len(self.cand[x]) > 1
             )
-            continue
-        # With host choices, the neighbour a move follows is a choice of its own, and it
-        # must be a neighbour under the hosts chosen.
-        opts = (*ns, "none") if e in anchor_options else tuple(ns)
-        choices.append(Choice(f"parent:{e}", opts))
-        if e in anchor_options:
-            forbidden.append(
+            # With its hosts fixed, a cut rules out every anchor: no schedule at all.
+            every_anchor = [(Guard.pick("anchor", a),) for a in self.anchor_options]
+            for g in [guards] if guards else every_anchor:
+                self.forbidden.append(Forbidden(g, cut.reason))
+
+    def _joining(self, flat: str) -> set[str]:
+        """The brackets that join two members of a flat, whichever their hosts."""
+        out = set()
+        for x, _t in self.design.brackets:
+            joined = {c.component for c in self.design.joined(x) if self.unit(c.component) == flat}
+            if len(joined) > 1:
+                out.add(x)
+        return out
+
+    def add_neighbour_rules(self) -> None:
+        """Every element but the anchor moves after at least one of its neighbours is in place."""
+        shared = self._neighbourhood()
+        fixed = all(len(h) == 1 for h in self.cand.values())
+        for e in self.elements:
+            ns = sorted(self.neighbours[e])
+            if not ns:
+                continue
+            if fixed:
+                self.after.append(
+                    AfterOneOf(
+                        f"move:{e}",
+                        tuple(p for n in ns for p in self.placed[n]),
+                        reason=f"{e} moves after at least one neighbour is in place",
+                    )
+                )
+            else:
+                self.add_parent_choice(e, ns, shared)
+
+    def _neighbourhood(self) -> dict[tuple[str, str], list[str]]:
+        """Each element's possible neighbours; returns the brackets each ordered pair shares."""
+        shared: dict[tuple[str, str], list[str]] = defaultdict(list)
+        for x, hs in self.cand.items():
+            comps = sorted({self.unit(c.component) for c in self.design.joined(x)})
+            for h in map(self.unit, hs):
+                for c in comps:
+                    if c != h:
+                        self.neighbours[h].add(c)
+                        self.neighbours[c].add(h)
+            for i, a in enumerate(comps):
+                for b in comps[i + 1 :]:
+                    shared[(a, b)].append(x)
+                    shared[(b, a)].append(x)
+        return shared
+
+    def add_parent_choice(
+        self, e: str, ns: Sequence[str], shared: dict[tuple[str, str], list[str]]
+    ) -> None:
+        """With host choices E follows ``parent:E``: a neighbour under the hosts chosen, or none."""
+        may_anchor = e in self.anchor_options
+        self.choices.append(Choice(f"parent:{e}", (*ns, "none") if may_anchor else tuple(ns)))
+        if may_anchor:
+            self.forbidden.append(
                 Forbidden(
                     (~Guard.pick("anchor", e), Guard.pick(f"parent:{e}", "none")),
                     f"{e} moves after a neighbour",
@@ -751,12 +896,12 @@ def build_operations(
             )
         for n in ns:
             gp = Guard.pick(f"parent:{e}", n)
-            if e in anchor_options:
-                forbidden.append(
+            if may_anchor:
+                self.forbidden.append(
                     Forbidden((Guard.pick("anchor", e), gp), f"the anchor {e} does not move")
                 )
-            for p in placed[n]:
-                prec.append(
+            for p in self.placed[n]:
+                self.prec.append(
                     Precedence(
                         p,
                         f"move:{e}",
@@ -764,7 +909,10 @@ def build_operations(
                         reason=f"{e} moves after its neighbour {n} is in place",
                     )
                 )
-            per_bracket = [[h for h in cand[x] if unit(h) not in (e, n)] for x in shared[(e, n)]]
+            # n is no neighbour when every bracket they share is hosted by a third element
+            per_bracket = [
+                [h for h in self.cand[x] if self.unit(h) not in (e, n)] for x in shared[(e, n)]
+            ]
             if all(per_bracket):
                 for combo in itertools.product(*per_bracket):
                     guards = (
@@ -774,450 +922,116 @@ def build_operations(
                             for x, h in zip(shared[(e, n)], combo, strict=True)
                         ),
                     )
-                    forbidden.append(
+                    self.forbidden.append(
                         Forbidden(guards, f"{n} is not a neighbour of {e} under these hosts")
                     )
 
-    mating: list[MatingRule] = []
+    def add_mating_rules(self) -> None:
+        """No element moves while neighbours are in place whose assemblies no one approach suits."""
+        for e in self.elements:
+            reqs = self.requirements[e]
+            if all(len(r.directions) == 1 for r in reqs) and clustered(reqs):
+                self.add_pair_rules(e, reqs)
+            elif not one_approach([r.directions for r in reqs]):
+                self.add_approach_choice(e, reqs)
 
-    def forbid(rule: MatingRule, guards: tuple[Guard, ...]) -> None:
-        mating.append(rule)
-        for ps in itertools.product(*(placed[o] for o in rule.neighbours)):
-            lits = sorted({literal(p, rule.element) for p in ps}, key=str)
-            forbidden.append(Forbidden(tuple(dict.fromkeys((*guards, *lits))), rule.reason))
+    def add_pair_rules(self, e: str, reqs: Sequence[Requirement]) -> None:
+        """With one direction each, no two assemblies that disagree are made by one move of E."""
+        # A move is then impossible exactly when two of the directions disagree.
+        for r1, r2 in conflicting_pairs(reqs):
+            others = tuple(sorted({r1.other, r2.other}))
+            guards = tuple(dict.fromkeys((*r1.guards, *r2.guards)))
+            reason = (
+                f"{e} cannot mate with {' and '.join(others)} in one move: {r1.assembly} "
+                f"needs the approach {fmt_direction(r1.directions[0])}, {r2.assembly} needs "
+                f"{fmt_direction(r2.directions[0])}"
+            )
+            self.forbid(MatingRule(e, others, reason, host_pairs(guards)), guards)
 
-    for e in elements:
-        reqs = requirements[e]
-        if all(len(r.directions) == 1 for r in reqs) and _clustered(reqs):
-            # One direction each: a move is impossible exactly when two of them disagree.
-            for r1, r2 in _conflicting_pairs(reqs):
-                others = tuple(sorted({r1.other, r2.other}))
-                guards = tuple(dict.fromkeys((*r1.guards, *r2.guards)))
-                reason = (
-                    f"{e} cannot mate with {' and '.join(others)} in one move: {r1.assembly} "
-                    f"needs the approach {_fmt(r1.directions[0])}, {r2.assembly} needs "
-                    f"{_fmt(r2.directions[0])}"
-                )
-                forbid(MatingRule(e, others, reason, _host_pairs(guards)), guards)
-            continue
+    def add_approach_choice(self, e: str, reqs: Sequence[Requirement]) -> None:
+        """E moves along ``approach:E``, never one that an assembly in place does not admit."""
         # A slot open in several ways: sets of three or more can conflict whose pairs
         # agree, so the move's approach is a choice, and each assembly forbids the
         # approaches it does not admit while its other element is in place.
-        if _one_approach([r.directions for r in reqs]):
-            continue
-        approaches = _distinct([d for r in reqs for d in r.directions], SAME_DIRECTION_DEG)
-        labels = [_fmt(d) for d in approaches]
-        choices.append(Choice(f"approach:{e}", tuple(labels)))
+        approaches = distinct([d for r in reqs for d in r.directions], SAME_DIRECTION_DEG)
+        labels = [fmt_direction(d) for d in approaches]
+        self.choices.append(Choice(f"approach:{e}", tuple(labels)))
         for r in reqs:
             for d, label in zip(approaches, labels, strict=True):
-                if _admits(r, d):
+                if admits(r, d):
                     continue
                 reason = (
                     f"{e} cannot approach along {label} with {r.other} in place: "
-                    f"{r.assembly} needs {_fmt_all(r.directions)}"
+                    f"{r.assembly} needs {fmt_directions(r.directions)}"
                 )
-                rule = MatingRule(e, (r.other,), reason, _host_pairs(r.guards), label)
-                forbid(rule, (Guard.pick(f"approach:{e}", label), *r.guards))
+                rule = MatingRule(e, (r.other,), reason, host_pairs(r.guards), label)
+                self.forbid(rule, (Guard.pick(f"approach:{e}", label), *r.guards))
 
-    agents = tuple(Agent(a.name, a.kind) for a in scene.agents)
-    model = SchedulingModel(
-        agents=agents,
-        operations=tuple(ops),
-        choices=tuple(choices),
-        precedences=tuple(prec),
-        after_one_of=tuple(after),
-        zones=(*scene.zones, *build_zones),
-        # The spots are interchangeable for the schedule (no duration depends on which
-        # one): one pool of capacity len(spots) is exact, since intervals that never
-        # overlap more than k at a time can always be given k spots (assign_spots), and
-        # it spares the solver the k! relabellings of identical spots.
-        resources=(Resource(SPOTS, len(spots)),) if spots else (),
-        spans=tuple(spans),
-        orders=tuple(orders.values()),
-        forbidden=tuple(forbidden),
-    )
-    return OperationsModel(
-        task.name,
-        recipe,
-        model,
-        tuple(info),
-        tuple(asm_infos),
-        tuple(mating),
-        tuple((e, tuple(sorted(neighbours[e]))) for e in elements),
-        tuple(sorted(cand.items())),
-        tuple(spots),
-        tuple(sorted(unit_of.items())),
-        tuple(cuts),
-    )
+    def forbid(self, rule: MatingRule, guards: tuple[Guard, ...]) -> None:
+        """Keep a mating rule, forbidden under ``guards`` for every placement of its neighbours."""
+        self.mating.append(rule)
+        for ps in itertools.product(*(self.placed[o] for o in rule.neighbours)):
+            lits = sorted({self.literal(p, rule.element) for p in ps}, key=str)
+            self.forbidden.append(Forbidden(tuple(dict.fromkeys((*guards, *lits))), rule.reason))
 
+    # ------------------------------------------------------------------ result
 
-def flat_units(design: Design) -> dict[str, str]:
-    """The flats of a design: each component that shares one slot with another (the
-    abutting corners of two panels in a straight edge slot), mapped to its flat's
-    base, the member that shares slots with the most others (then the first by name).
-
-    Such components are joined at a build spot and placed as one: each of them alone
-    would have to slide into slots on opposite edges at once.
-    """
-    parent: dict[str, str] = {}
-
-    def root(c: str) -> str:
-        while parent.get(c, c) != c:
-            c = parent[c]
-        return c
-
-    partners: dict[str, set[str]] = defaultdict(set)
-    by_slot: dict[tuple[str, str], list[str]] = defaultdict(list)
-    for conn in design.connections:
-        by_slot[(conn.bracket, conn.slot)].append(conn.component)
-    for comps in by_slot.values():
-        for a, b in itertools.combinations(sorted(set(comps)), 2):
-            partners[a].add(b)
-            partners[b].add(a)
-            parent[root(a)] = root(b)
-    flats: dict[str, list[str]] = defaultdict(list)
-    for c in partners:
-        flats[root(c)].append(c)
-    out: dict[str, str] = {}
-    for group in flats.values():
-        base = min(group, key=lambda c: (-len(partners[c]), c))
-        out.update({c: base for c in group})
-    return out
-
-
-def _with(e: str, members: Sequence[str]) -> str:
-    rest = [m for m in members if m != e]
-    return f"{e} with {', '.join(rest)}" if rest else e
-
-
-def _flat_cuts(
-    flat: str,
-    members: Sequence[str],
-    inner: Sequence[tuple[str, str, str, tuple[Vec3, ...]]],
-    cand: dict[str, tuple[str, ...]],
-    joining: set[str],
-) -> list[HostCut]:
-    """The host choices of a flat's shared brackets under which it cannot be joined.
-
-    ``inner`` lists the assemblies the flat may make at its spot: (bracket, host,
-    component, the component's insertion directions). For each choice of hosts of
-    those brackets, the members must be connected by them and join in some order in
-    which each (after the first) moves onto the members there along one approach.
-    """
-    brackets = sorted(joining | {x for x, _h, _c, _d in inner})
-    cuts: list[HostCut] = []
-    for picks in itertools.product(*(cand[x] for x in brackets)):
-        host = dict(zip(brackets, picks, strict=True))
-        active = [(h, c, ds) for x, h, c, ds in inner if host[x] == h]
-        if not _joinable(tuple(members), active):
-            joined = nx.Graph([(h, c) for h, c, _ds in active])
-            joined.add_nodes_from(members)
-            why = (
-                "no order of its members moves each onto the others along one approach"
-                if nx.is_connected(joined)
-                else "they do not join all its members"
-            )
-            reason = (
-                f"the flat {_with(flat, members)} cannot be joined at its spot with "
-                + ", ".join(f"{x} on {h}" for x, h in host.items())
-                + f": {why}"
-            )
-            cuts.append(HostCut(tuple(host.items()), reason))
-    return cuts
-
-
-def _joinable(
-    members: tuple[str, ...], active: Sequence[tuple[str, str, tuple[Vec3, ...]]]
-) -> bool:
-    """Whether the members can be joined one by one, each after one it connects to and
-    moving onto those already there along one approach (the assemblies ``active``:
-    host, component, the component's directions). Dynamic programming over the sets
-    joined: a set can be joined when some member can join the rest last."""
-
-    def joins_last(m: str, there: frozenset[str]) -> bool:
-        if not any((c == m and h in there) or (h == m and c in there) for h, c, _ds in active):
-            return False
-        reqs = [ds for h, c, ds in active if c == m and h in there and ds] + [
-            tuple(_scaled(d, -1.0) for d in ds)
-            for h, c, ds in active
-            if h == m and c in there and ds
-        ]
-        return _one_approach(reqs)
-
-    @cache
-    def feasible(joined: frozenset[str]) -> bool:
-        return len(joined) == 1 or any(
-            joins_last(m, joined - {m}) and feasible(joined - {m}) for m in sorted(joined)
+    def result(self) -> OperationsModel:
+        """The scheduling model of everything added, with the meaning of each operation."""
+        model = SchedulingModel(
+            agents=tuple(Agent(a.name, a.kind) for a in self.scene.agents),
+            operations=tuple(self.ops),
+            choices=tuple(self.choices),
+            precedences=tuple(self.prec),
+            after_one_of=tuple(self.after),
+            zones=(*self.scene.zones, *self.build_zones),
+            # The spots are interchangeable for the schedule (no duration depends on which
+            # one): one pool of capacity len(spots) is exact, since intervals that never
+            # overlap more than k at a time can always be given k spots (assign_spots), and
+            # it spares the solver the k! relabellings of identical spots.
+            resources=(Resource(SPOTS, len(self.spots)),) if self.spots else (),
+            spans=tuple(self.spans),
+            orders=tuple(self.orders.values()),
+            forbidden=tuple(self.forbidden),
         )
-
-    return feasible(frozenset(members))
+        return OperationsModel(
+            self.task.name,
+            self.recipe,
+            model,
+            tuple(self.info),
+            tuple(self.asm_infos),
+            tuple(self.mating),
+            tuple((e, tuple(sorted(self.neighbours[e]))) for e in self.elements),
+            tuple(sorted(self.cand.items())),
+            tuple(self.spots),
+            tuple(sorted(self.unit_of.items())),
+            tuple(self.cuts),
+        )
 
 
 @dataclass(frozen=True)
-class _Requirement:
-    """What one assembly asks of its mover's move: an approach among ``directions``
-    (object frame) when ``other`` is in place, under the host ``guards``."""
+class _Joint:
+    """One candidate operation of an assembly: the snap ``snap:AID`` (``AID@H`` when
+    there is one per host) and its screws, made when one of ``hosts`` hosts the bracket
+    (``guard``), filed under the element ``owner``."""
 
-    directions: tuple[Vec3, ...]
-    other: str
-    guards: tuple[Guard, ...]
-    assembly: str
+    conn: Connection
+    aid: str
+    suffix: str  # "" (one candidate for every host) or "@H" (one per host)
+    hosts: tuple[str, ...]
+    guard: tuple[Guard, ...]
+    owner: str
+    directions: tuple[Vec3, ...]  # the component's insertion directions, object frame
 
-
-def _admits(r: _Requirement, d: Vec3) -> bool:
-    return _within(r.directions, d)
-
-
-def _within(directions: Sequence[Vec3], d: Vec3) -> bool:
-    """Whether a move along ``d`` suits one of ``directions`` (within the tolerance)."""
-    return any(_angle(a, d) <= MATING_TOLERANCE_DEG for a in directions)
-
-
-def _one_approach(direction_sets: Sequence[Sequence[Vec3]]) -> bool:
-    """Whether one of the directions named suits every set (true when there is none)."""
-    if not direction_sets:
-        return True
-    return any(
-        all(_within(ds, d) for ds in direction_sets) for dirs in direction_sets for d in dirs
-    )
-
-
-def _conflicting_pairs(
-    reqs: Sequence[_Requirement],
-) -> list[tuple[_Requirement, _Requirement]]:
-    """The pairs of requirements (one direction each) that no one approach suits;
-    pairs of one assembly, or whose host guards contradict, never conflict."""
-    return [
-        (r1, r2)
-        for i, r1 in enumerate(reqs)
-        for r2 in reqs[i + 1 :]
-        if r1.assembly != r2.assembly
-        and not _admits(r1, r2.directions[0])
-        and not _contradicts(r1.guards, r2.guards)
-    ]
-
-
-def _distinct(ds: Sequence[Vec3], within: float) -> list[Vec3]:
-    """The directions of ``ds`` in order, leaving out any ``within`` degrees of an
-    earlier one."""
-    out: list[Vec3] = []
-    for d in ds:
-        if all(_angle(d, o) > within for o in out):
-            out.append(d)
-    return out
-
-
-def _clustered(reqs: Sequence[_Requirement]) -> bool:
-    """Whether any two directions are either the same or more than twice the tolerance
-    apart: then a set of assemblies suits one move exactly when each two of them do,
-    and pair rules say it all."""
-    ds = _distinct([d for r in reqs for d in r.directions], SAME_DIRECTION_DEG)
-    return all(
-        _angle(a, b) > 2 * MATING_TOLERANCE_DEG for i, a in enumerate(ds) for b in ds[i + 1 :]
-    )
-
-
-def _host_pairs(guards: Sequence[Guard]) -> tuple[tuple[str, str], ...]:
-    """The (bracket, host) picks of host guards."""
-    return tuple(dict.fromkeys((g.name[len("host:") :], g.option or "") for g in guards))
-
-
-def _scaled(v: Vec3, k: float) -> Vec3:
-    return (k * v[0], k * v[1], k * v[2])
-
-
-def _fmt_all(ds: Sequence[Vec3]) -> str:
-    return " or ".join(_fmt(d) for d in ds)
-
-
-def _contradicts(*gs: tuple[Guard, ...]) -> bool:
-    """Host guards that cannot hold together (one bracket, two hosts)."""
-    picks = {}
-    for g in itertools.chain(*gs):
-        if g.option is not None and not g.negated:
-            if picks.get(g.name, g.option) != g.option:
-                return True
-            picks[g.name] = g.option
-    return False
+    @property
+    def host(self) -> str | None:
+        """The one host this candidate is made under, when there is one per host."""
+        return self.hosts[0] if self.suffix else None
 
 
 def _screws(task: Task, bracket: str, slot: str) -> list[str]:
     """The screws one connection takes, one entry per screw."""
     return [screw for screw, n in task.screws_for(bracket, slot) for _ in range(n)]
-
-
-def human_idle_bound(om: OperationsModel, ramp: float = 0.0) -> float:
-    """A lower bound on the makespan from the human side, in seconds; 0 when unsure.
-
-    ``ramp`` is a proven idle time of the one human before the work at the build spots
-    is done (:func:`ramp_up_idle`); it replaces the head below when larger.
-
-    Valid when transfers and moves are robot-only and every other operation needs a
-    human (the default templates). Then, whatever the anchor ``a`` and the hosts:
-
-    - before the first human operation the robots bring at least a body and a bracket
-      (a snap needs both; everything else waits for a snap or a move): two transfers
-      in a row with one robot, one with several;
-    - during the last move every human is idle: the move blocks the object area, and
-      every build at a spot is finished before its element moves;
-    - the humans share their work: at least its total divided by their number, where
-      each bracket costs the least, over its possible hosts, of its build on the host
-      (at a spot, or in the object for the anchor) and its assemblies to the others.
-
-    The bound is the least over the anchors of load / humans + head + the shortest
-    move of a non-anchor element.
-    """
-    model = om.model
-    kinds = {a.name: a.kind for a in model.agents}
-    humans = sum(1 for k in kinds.values() if k == "human")
-    robots = sum(1 for k in kinds.values() if k == "robot")
-    if not humans or not robots:
-        return 0.0
-    transfers: list[float] = []
-    moves: dict[str, float] = {}
-    human: dict[str, float] = {}
-    for op in model.operations:
-        option_kinds = [{kinds.get(a, a) for a in o.agents} for o in op.options]
-        if op.kind in ("transfer", "move"):
-            if any(k != {"robot"} for k in option_kinds):
-                return 0.0
-            shortest = min(o.seconds for o in op.options)
-            if op.kind == "transfer":
-                transfers.append(shortest)
-            else:
-                moves[om.op(op.id).element] = shortest
-        elif any("human" not in k for k in option_kinds):
-            return 0.0
-        else:
-            human[op.id] = min(
-                o.seconds * sum(1 for a in o.agents if kinds.get(a, a) == "human")
-                for o in op.options
-            )
-    if len(transfers) < 2:
-        return 0.0
-    transfers.sort()
-    head = transfers[0] + transfers[1] if robots == 1 else transfers[0]
-    if humans == 1:
-        head = max(head, ramp)
-    cand = dict(om.candidates)
-    anchors = om.options("anchor")
-    best = math.inf
-    for anchor in anchors:
-        # build[x][h]: the bracket's build operations on host h; asm[x][c]: its assembly to c.
-        build: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
-        asm: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
-        # asm_on[x][h]: assemblies of x made only when h hosts it (flats: one per host)
-        asm_on: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
-        other = 0.0
-        for op in model.operations:
-            if op.id not in human or not _present_with(op, anchor):
-                continue
-            meaning = om.op(op.id)
-            if meaning.assembly is not None and meaning.host is not None:
-                asm_on[meaning.bracket or ""][meaning.host] += human[op.id]
-            elif meaning.assembly is not None:
-                c = meaning.assembly.split(":", 1)[1].rsplit(".", 1)[0]
-                asm[meaning.bracket or ""][c] += human[op.id]
-            elif meaning.bracket is not None:
-                build[meaning.bracket][meaning.element] += human[op.id]
-            else:
-                other += human[op.id]
-        load = other
-        for x, hosts in cand.items():
-            load += min(
-                build[x][h] + asm_on[x][h] + sum(v for c, v in asm[x].items() if c != h)
-                for h in hosts
-            )
-        others = [d for e, d in moves.items() if e != anchor]
-        best = min(best, load / humans + head + (min(others) if others else 0.0))
-    return 0.0 if best is math.inf else best
-
-
-RAMP_TIME_LIMIT = 5.0
-"""float: Seconds for each solve of :func:`ramp_up_idle`. The idle is harder to bound
-than the earliest time by which the work is done (which overstates the idle when the
-operation that reaches the work overshoots it): on the table's recipe r69202cbd99 with
-the top as anchor, CP-SAT proves 20 s of idle before 24 s of work in 4.4 s, none in 1 s."""
-
-
-def ramp_up_idle(om: OperationsModel, time_limit: float = RAMP_TIME_LIMIT) -> float:
-    """A proven idle time of the one human before the build spots' work is done; 0 if
-    none is proven or the model is not of that shape.
-
-    For a model with one anchor and one human, minimise the human's idle time before it
-    has done W seconds of work (cpsat.IdleBefore), for W the spot work of each element.
-    Every element's spot work precedes its move, so this idle comes before the last
-    move, during which human_idle_bound counts the human idle too: the two add up. The
-    solves are short (``time_limit`` each); what they prove
-    (CP-SAT's bound, not a schedule found) is what counts.
-    """
-    humans = [a.name for a in om.model.agents if a.kind == "human"]
-    if len(humans) != 1 or len(om.options("anchor")) != 1:
-        return 0.0
-    human = humans[0]
-    kinds = {a.name: a.kind for a in om.model.agents}
-    spot: dict[str, float] = defaultdict(float)
-    for op in om.model.operations:
-        meaning = om.op(op.id)
-        if meaning.where != "build_spot" or meaning.kind in ("transfer", "move"):
-            continue
-        if op.guard or any(kinds.get(a, a) != "human" for o in op.options for a in o.agents):
-            return 0.0  # spot work that may not happen, or not by the human alone
-        spot[om.unit(meaning.element)] += min(o.seconds for o in op.options)
-    return max(
-        (_idle_bound(om.model, human, work, time_limit) for work in sorted(set(spot.values()))),
-        default=0.0,
-    )
-
-
-def _idle_bound(model: SchedulingModel, agent: str, work: float, time_limit: float) -> float:
-    """CP-SAT's proven bound on ``agent``'s idle time before it has done ``work``."""
-    s = solve(
-        replace(model, objectives=(IdleBefore(agent, work),), known_lower_bound=0.0),
-        time_limit=time_limit,
-        explain=False,
-    )
-    return s.objectives[0].bound if s.objectives and s.objectives[0].bound is not None else 0.0
-
-
-def robot_load_bound(om: OperationsModel) -> float:
-    """A lower bound on the makespan from the robots' side, in seconds: the least, over
-    the anchors, of the robot work that must be done, shared among the robots.
-
-    An operation counts when every way to do it takes a robot and its only guards are
-    the anchor's (others, such as a route or a host, may leave it out: not counted).
-    Robot-bound tasks (many transfers, little human work) need it; the shipped objects
-    are bound by the human's side.
-    """
-    model = om.model
-    kinds = {a.name: a.kind for a in model.agents}
-    robots = sum(1 for k in kinds.values() if k == "robot")
-    if not robots:
-        return 0.0
-    work: list[tuple[Operation, float]] = []
-    for op in model.operations:
-        if any(g.name != "anchor" for g in op.guard):
-            continue
-        per_option = [
-            o.seconds * sum(1 for a in o.agents if kinds.get(a, a) == "robot") for o in op.options
-        ]
-        if min(per_option) > 0:
-            work.append((op, min(per_option)))
-    anchors = om.options("anchor")
-    if not anchors:
-        return 0.0
-    return min(math.fsum(w for op, w in work if _present_with(op, a)) / robots for a in anchors)
-
-
-def recipe_bound(om: OperationsModel, ramp: float = 0.0) -> float:
-    """The better of the human-side bound (with ``ramp``, :func:`ramp_up_idle`) and the
-    robots' load."""
-    return max(human_idle_bound(om, ramp), robot_load_bound(om))
-
-
-def _present_with(op: Operation, anchor: str) -> bool:
-    """Whether ``op`` is present when ``anchor`` is the anchor (other guards: maybe)."""
-    return not any(g.name == "anchor" and (g.option == anchor) == g.negated for g in op.guard)
 
 
 def assign_spots(

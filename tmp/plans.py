@@ -50,13 +50,9 @@ from cpsat import (
     solve,
     validate,
 )
-from tmp.operations import (
-    OperationsModel,
-    build_operations,
-    flat_units,
-    ramp_up_idle,
-    recipe_bound,
-)
+from tmp.bounds import ramp_up_idle, recipe_bound, with_bound
+from tmp.mating import flat_units
+from tmp.operations import OperationsModel, build_operations
 from tmp.scene import Scene
 from tmp.sequence import (
     COST_UNITS_PER_SECOND,
@@ -176,15 +172,6 @@ class Ranking:
     unscheduled: int = 0  # recipes left when the limit on schedules was reached
 
 
-def _with_bound(om: OperationsModel) -> OperationsModel:
-    """The model with the recipe's proven bound (tmp.operations.recipe_bound: the
-    human's side or the robots' load) as a known lower bound."""
-    bound = recipe_bound(om)
-    if bound <= 0:
-        return om
-    return replace(om, model=replace(om.model, known_lower_bound=bound))
-
-
 def no_schedule(model: SchedulingModel, seed: int, workers: int, time_limit: float) -> Schedule:
     """The result for a model proven to have no schedule without solving it (clingo
     found no placement order)."""
@@ -221,7 +208,7 @@ def _solve_anchor(
     """One anchor's model, solved; if not closed, solved again with its symmetries broken.
 
     Before that, the human-side bound is sharpened with the ramp-up idle
-    (tmp.operations.ramp_up_idle), which may close the gap at once. Breaking symmetries
+    (tmp.bounds.ramp_up_idle), which may close the gap at once. Breaking symmetries
     first would make good schedules harder to find; once one is in hand, its canonical
     image (tmp.symmetry) is the hint of the second solve, which only has to refute the
     mirror images of one schedule per orbit. Both bounds are bounds of the same
@@ -290,7 +277,7 @@ def schedule_one(
 ) -> tuple[OperationsModel, Schedule] | None:
     """The best schedule of one recipe, validated: branch and bound over the anchor.
 
-    Each anchor gives a smaller model with its own proven bound (tmp.operations.recipe_bound);
+    Each anchor gives a smaller model with its own proven bound (tmp.bounds.recipe_bound);
     anchors are solved from the lowest bound up, each with the whole ``time_limit``
     (twice when the symmetry-broken second solve runs), skipping an anchor whose model
     is the mirror image of one solved (tmp.symmetry.mirror),
@@ -303,7 +290,7 @@ def schedule_one(
     """
     anchors = _anchors(design, recipe)
     models = {
-        a: _with_bound(build_operations(task, design, scene, recipe, anchors=(a,))) for a in anchors
+        a: with_bound(build_operations(task, design, scene, recipe, anchors=(a,))) for a in anchors
     }
     order = sorted(anchors, key=lambda a: (models[a].model.known_lower_bound, a))
     best: tuple[OperationsModel, Schedule] | None = None
@@ -342,7 +329,7 @@ def schedule_one(
     if best is None:
         if proven and closed and min(proven) >= cutoff - 1e-9:
             return None
-        om = _with_bound(build_operations(task, design, scene, recipe))
+        om = with_bound(build_operations(task, design, scene, recipe))
         if not explain and last is not None:
             return om, replace(
                 last, status=SolveStatus.INFEASIBLE if closed else SolveStatus.TIMEOUT
@@ -659,7 +646,7 @@ def _rank_chosen(
             design,
             scene,
             recipe,
-            _with_bound(build_operations(task, design, scene, recipe)),
+            with_bound(build_operations(task, design, scene, recipe)),
             order,
             clock,
             time_limit,
@@ -812,7 +799,7 @@ def _recipe_schedules(
     and priorities from the anchor it keeps (SCHEDULE_SHARE), the local search over the
     greedy scheme's priorities from the best (POLISH_SHARE), CP-SAT on time windows of
     that schedule in the best order (WINDOW_SHARE), then CP-SAT on the recipe's own
-    model ``own`` (with its bound, :func:`_with_bound`), the anchor and the order free,
+    model ``own`` (with its bound, :func:`tmp.bounds.with_bound`), the anchor and the order free,
     hinted with the best (``own_share``), then time windows and changes of order again
     on the best of all, unless proven (REFINE_SHARE). Returns the order, the schedules
     found with their models, each checked by the validator, and the best bound proven
@@ -825,7 +812,7 @@ def _recipe_schedules(
     placed, ordered, start = best_order(
         anchored, order.order, max(0, tries - spent), seed, greedy_until, swept
     )
-    ordered = _with_bound(ordered)
+    ordered = with_bound(ordered)
     found: list[tuple[OperationsModel, Schedule]] = []
     if start is not None:
         polish_until = clock + (ORDER_SHARE + SCHEDULE_SHARE + POLISH_SHARE) * time_limit
@@ -980,7 +967,7 @@ def schedule_by_order(
     better of CP-SAT's and the recipe bound, or None when no placement order was found.
     """
     clock = time.perf_counter()
-    own = _with_bound(own or build_operations(task, design, scene, recipe))
+    own = with_bound(own or build_operations(task, design, scene, recipe))
     order = plan_order(
         task, design, own, timeout=ORDER_SHARE * time_limit, conflicts=_conflicts(time_limit)
     )

@@ -27,6 +27,7 @@ from asp.sequence import HostCost, Mating, Order, find_order
 from asp.task import Task
 from cpsat import Precedence, Schedule
 from cpsat.greedy import greedy_schedule, improve_priorities
+from tmp.bounds import host_work
 from tmp.operations import OperationsModel
 
 EARLY_BUILDS = 0.3
@@ -43,53 +44,24 @@ def mating_of(om: OperationsModel) -> tuple[Mating, ...]:
 
 
 def host_costs(om: OperationsModel) -> tuple[HostCost, ...]:
-    """The human's work that each (bracket, host) brings, in hundredths of a second.
+    """The human's work that each (bracket, host) brings (:func:`tmp.bounds.host_work`),
+    in hundredths of a second, for clingo.
 
     A bracket on host H costs its build on H (at a spot, or in the object when H is the
     anchor) and its assemblies to the other components it joins; everything else the
     human does (holds) is the same for every recipe, so it is left out.
     """
-    kinds = {a.name: a.kind for a in om.model.agents}
-    build: dict[tuple[str, str, str], float] = {}
-    assembly: dict[tuple[str, str], float] = {}
-    hosted: dict[tuple[str, str], float] = {}
-    other_of = {a.id: a.other for a in om.assemblies}
-    for op in om.model.operations:
-        meaning = om.op(op.id)
-        if meaning.bracket is None:
-            continue
-        seconds = min(
-            o.seconds * sum(1 for a in o.agents if kinds.get(a, a) == "human") for o in op.options
-        )
-        if meaning.assembly is not None and meaning.host is not None:
-            # made only under this host (a flat's assemblies): counted for it alone
-            key = (meaning.bracket, meaning.host)
-            hosted[key] = hosted.get(key, 0.0) + seconds
-        elif meaning.assembly is not None:
-            key = (meaning.bracket, other_of[meaning.assembly])
-            assembly[key] = assembly.get(key, 0.0) + seconds
-        else:
-            key3 = (meaning.bracket, meaning.element, meaning.where)
-            build[key3] = build.get(key3, 0.0) + seconds
     out = []
-    for bracket, hosts in om.candidates:
-        for h in hosts:
-            joined = hosted.get((bracket, h), 0.0) + sum(
-                s for (b, c), s in assembly.items() if b == bracket and c != h
+    for w in host_work(om):
+        joined = w.hosted + w.assemblies
+        out.append(
+            HostCost(
+                w.bracket,
+                w.host,
+                round(COST_UNITS_PER_SECOND * (w.at_spot + joined)),
+                round(COST_UNITS_PER_SECOND * (w.in_object + joined)),
             )
-            out.append(
-                HostCost(
-                    bracket,
-                    h,
-                    round(
-                        COST_UNITS_PER_SECOND
-                        * (build.get((bracket, h, "build_spot"), 0.0) + joined)
-                    ),
-                    round(
-                        COST_UNITS_PER_SECOND * (build.get((bracket, h, "object"), 0.0) + joined)
-                    ),
-                )
-            )
+        )
     return tuple(out)
 
 

@@ -13,13 +13,9 @@ import pytest
 from asp.recipes import build_recipe, enumerate_recipes
 from cpsat import SolveStatus, solve, validate
 from tests.shipped import ROOT, SCENE, load
-from tmp.operations import (
-    MATING_TOLERANCE_DEG,
-    build_operations,
-    flat_units,
-    human_idle_bound,
-    robot_load_bound,
-)
+from tmp.bounds import human_idle_bound, robot_load_bound
+from tmp.mating import MATING_TOLERANCE_DEG, flat_units
+from tmp.operations import build_operations
 from tmp.plans import rank, schedule_by_order
 from tmp.sequence import approach_in, plan_order
 

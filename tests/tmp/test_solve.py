@@ -13,9 +13,10 @@ from asp.design import derive_designs
 from asp.recipes import enumerate_recipes
 from asp.task import load_task
 from cpsat import solve, validate
+from tmp.bounds import human_idle_bound, ramp_up_idle
 from tmp.cli import main
 from tmp.io import atomic_write
-from tmp.operations import build_operations, human_idle_bound, ramp_up_idle
+from tmp.operations import build_operations
 from tmp.scene import load_scene
 
 ROOT = Path(__file__).resolve().parents[2]

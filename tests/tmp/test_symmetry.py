@@ -11,8 +11,8 @@ from asp.recipes import enumerate_recipes
 from asp.strategies import automorphisms
 from asp.task import load_task
 from cpsat import SolveStatus, is_symmetry, solve, validate
+from tmp.bounds import with_bound
 from tmp.operations import build_operations
-from tmp.plans import _with_bound
 from tmp.scene import load_scene
 from tmp.symmetry import canonical, renaming, start_orders, symmetry_group
 
@@ -83,7 +83,7 @@ def test_breaking_symmetries_keeps_the_optimum() -> None:
     symmetries broken proves the same optimum, and the canonical image of the plain
     schedule is a schedule of the broken model with the same makespan."""
     recipe = _recipe(T1="P", T3="P", T2="D_2", T4="D_4")
-    om = _with_bound(build_operations(TABLE, DESIGN, SCENE, recipe, anchors=("D_3",)))
+    om = with_bound(build_operations(TABLE, DESIGN, SCENE, recipe, anchors=("D_3",)))
     group = symmetry_group(DESIGN, recipe, om, "D_3")
     assert len(group) > 1
     broken = replace(om.model, start_orders=start_orders(DESIGN, om, group))

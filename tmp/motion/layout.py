@@ -652,7 +652,7 @@ def object_geometry(task: Task, design: Design) -> ObjectGeometry:
         brackets.append(PlacedPart(name, "bracket", btype_name, spec, rows(m)))
     rest = _resting_height((p.spec, p.matrix) for p in comps)
     top = max([rest, *(_box_top(p.spec, p.matrix) for p in brackets)])
-    from tmp.operations import flat_units  # lazily: it loads the scheduler's model
+    from tmp.mating import flat_units  # lazily: it loads the scheduler's model
 
     groups: dict[str, list[str]] = {}
     for member, base in flat_units(design).items():

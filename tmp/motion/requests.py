@@ -29,6 +29,7 @@ from collections.abc import Iterator, Mapping, Sequence
 import numpy as np
 
 from asp.recipes import Recipe
+from tmp.mating import MATING_TOLERANCE_DEG
 from tmp.motion.cell import Workcell
 from tmp.motion.grasps import Grasp, grasps
 from tmp.motion.layout import (
@@ -44,7 +45,6 @@ from tmp.motion.results import MotionKey, MotionResult
 from tmp.motion.sim import Simulation
 from tmp.motion.storage import StorageLayout, layout_storage
 from tmp.motion.transforms import Transform, inverse, rot_z, rows
-from tmp.operations import MATING_TOLERANCE_DEG
 
 SUPPORT_GAP = 0.001  # m: a body this close to a part at rest supports it or mates with it
 FROM_ABOVE = math.cos(math.radians(30))  # a storage grasp's tool points down within 30 deg
