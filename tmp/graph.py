@@ -258,7 +258,7 @@ def draw_png(g: nx.DiGraph, expand: bool = False) -> bytes:
 
     layer = {"task": 0, "assembly_subtask": 1, "build_subtask": 2, "operation": 3}
     keep = [n for n, d in g.nodes(data=True) if expand or d["node_type"] != "operation"]
-    h = g.subgraph(keep).copy()
+    h = _induced(g, keep)
     for _n, d in h.nodes(data=True):
         d["layer"] = layer[d["node_type"]]
     pos = _stacked_positions(h) if expand else _layered_positions(h)
@@ -343,6 +343,17 @@ def draw_png(g: nx.DiGraph, expand: bool = False) -> bytes:
     fig.savefig(buf, format="png", dpi=110)
     plt.close(fig)
     return buf.getvalue()
+
+
+def _induced(g: nx.DiGraph, keep: list[str]) -> nx.DiGraph:
+    """The subgraph on ``keep``, nodes and edges in ``g``'s order. (networkx's
+    ``subgraph`` iterates a small subgraph in the order of a set, which changes with
+    the process's hash seed, and so would the drawing.)"""
+    kept = set(keep)
+    h = nx.DiGraph(**g.graph)
+    h.add_nodes_from((n, dict(g.nodes[n])) for n in keep)
+    h.add_edges_from((a, b, dict(d)) for a, b, d in g.edges(data=True) if a in kept and b in kept)
+    return h
 
 
 def _layered_positions(h: nx.DiGraph) -> dict[str, tuple[float, float]]:
