@@ -3,14 +3,14 @@
 Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--time-limit 60]
        [--recipes 100] [--per-recipe 30] [--jobs 1] [--seed 0] [--no-layout]
 
-1. ``tmp.plans.rank(task, top=1, time_limit=60)``, the library call behind
+1. ``tmp.ranking.rank(task, SolveParams(time_limit=60), top=1)``, the library call behind
    ``coassembly solve TASK --top 1 --time-limit 60`` (one worker, deterministic), timed
    on the wall clock. With a plan: its makespan, its proven bound and the gap, and the
    plan's own agent loads and longest precedence chain, each checked against the
    bound, and the idle gaps of its busiest agent. Without one: the reason.
 2. ``--recipes`` random recipes that have a placement order (``random_recipes``: the
    cheapest under random host costs; uniform random hosts almost never have one),
-   each scheduled on its own by ``tmp.plans.schedule_by_order`` (clingo's order for
+   each scheduled on its own by ``tmp.by_order.schedule_by_order`` (clingo's order for
    that recipe, greedy and CP-SAT in it, then the recipe's model with the anchor
    free, hinted) in ``--per-recipe`` seconds on one worker, ``--jobs`` recipes at a
    time (one process each). Reports the best, median and worst makespan.
@@ -40,11 +40,13 @@ from asp.recipes import build_recipe
 from asp.sequence import HostCost, find_order
 from asp.status import OrderStatus
 from asp.task import load_task
-from cpsat import validate
+from cpsat import SolveParams, validate
 from tmp.bounds import human_idle_bound
+from tmp.by_order import schedule_by_order
 from tmp.operations import build_operations
 from tmp.outputs import waits_for
-from tmp.plans import rank, schedule_by_order, sequential_time
+from tmp.ranked import sequential_time
+from tmp.ranking import rank
 from tmp.scene import load_scene
 from tmp.sequence import mating_of, plan_order
 
@@ -60,7 +62,7 @@ def plan_figures(plan) -> tuple[dict[str, float], float]:
     loads = {
         a.name: sum(op.seconds for op in s.operations if a.name in op.agents) for a in s.agents
     }
-    after = waits_for(plan.operations, s)
+    after = waits_for(plan.scheduled_in, s)
     finish: dict[str, float] = {}
     # What an operation waits for ends before it starts, so by start time is topological.
     for op in sorted(s.operations, key=lambda o: (o.start, o.end)):
@@ -134,7 +136,8 @@ def _schedule_hosts(hosts: tuple, per_recipe: float, seed: int) -> tuple:
     makespan, bound), the schedule checked by the validator."""
     task, design, scene = _WORKER["task"], _WORKER["design"], _WORKER["scene"]
     recipe = build_recipe(design, dict(hosts))
-    result = schedule_by_order(task, design, scene, recipe, per_recipe, seed=seed)
+    params = SolveParams(time_limit=per_recipe, seed=seed)
+    result = schedule_by_order(task, design, scene, recipe, params)
     if result is None:
         return recipe.id, "no order for the recipe alone", None, None
     own, s = result
@@ -209,7 +212,7 @@ def random_recipes(args, task, design, scene) -> None:
     )
     print(
         f"{len(seen)} random recipes with a placement order ({draws} draws), each "
-        f"scheduled on its own (tmp.plans.schedule_by_order, {per_recipe:g} s each, one "
+        f"scheduled on its own (tmp.by_order.schedule_by_order, {per_recipe:g} s each, one "
         f"worker, {args.jobs} at a time): "
         + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
         + f"; {spread}; total {total:.1f} s",
@@ -235,7 +238,8 @@ def uniform_recipes(task, design, scene, n: int, per_recipe: float, seed: int) -
         counts[f"placement order {order.status}"] += 1
         if order.status is OrderStatus.NONE:
             continue
-        result = schedule_by_order(task, design, scene, recipe, per_recipe, seed=seed)
+        params = SolveParams(time_limit=per_recipe, seed=seed)
+        result = schedule_by_order(task, design, scene, recipe, params)
         if result is not None and result[1].status.has_solution:
             assert not validate(result[0].model, result[1])
             best = result[1].makespan if best is None else min(best, result[1].makespan)

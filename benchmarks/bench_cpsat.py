@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from cpsat import solve
+from cpsat import SolveParams, solve
 from cpsat.jobshop import FT06_OPTIMUM, LA01_OPTIMUM, ft06, la01
 
 INSTANCES = {"ft06": (ft06, FT06_OPTIMUM), "la01": (la01, LA01_OPTIMUM)}
@@ -23,7 +23,7 @@ def bench(name: str, time_limit: float, workers: int, repeat: int) -> None:
     best = float("inf")
     for _ in range(repeat):
         t0 = time.perf_counter()
-        schedule = solve(model, time_limit=time_limit, workers=workers)
+        schedule = solve(model, SolveParams(time_limit=time_limit, workers=workers))
         best = min(best, time.perf_counter() - t0)
     print(
         f"{name:6s} optimum {optimum:5d}  {schedule.status!s:10s} makespan {schedule.makespan:7g}"

@@ -31,7 +31,7 @@ import numpy as np
 from asp.errors import AspError
 from asp.recipes import enumerate_recipes
 from asp.templates import DEFAULT_OPERATIONS
-from cpsat import SolveStatus, solve
+from cpsat import SolveParams, SolveStatus, solve
 from tmp.errors import MotionError, SceneFileError
 from tmp.motion.cell import load_workcell
 from tmp.motion.certify import world_box
@@ -52,7 +52,7 @@ def default_recipe(task, design, scene):
     result = enumerate_recipes(task, design, limit=50)
     for recipe in result.recipes:
         om = build_operations(task, design, scene, recipe)
-        outcome = solve(om.model, time_limit=5.0)
+        outcome = solve(om.model, SolveParams(time_limit=5.0))
         if outcome.status in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE):
             return recipe, om
     raise SystemExit(f"bench_motion.py: {task.path}: no recipe of the first 50 could be scheduled")

@@ -24,10 +24,10 @@ from pathlib import Path
 from asp.design import derive_designs
 from asp.recipes import build_recipe
 from asp.task import load_task
-from cpsat import improve_windows, solve, validate
+from cpsat import SolveParams, improve_windows, solve, validate
 from tmp.bounds import recipe_bound
+from tmp.budget import order_conflicts
 from tmp.operations import build_operations
-from tmp.plans import _conflicts
 from tmp.scene import load_scene
 from tmp.sequence import greedy_for, in_order, plan_order, polish
 
@@ -45,7 +45,7 @@ def main() -> None:
     design = derive_designs(task).designs[0]
     scene = load_scene()
     base = build_operations(task, design, scene)
-    order = plan_order(task, design, base, timeout=6.0, conflicts=_conflicts(60.0))
+    order = plan_order(task, design, base, timeout=6.0, conflicts=order_conflicts(60.0))
     if not order.status.has_order:
         print(f"{task.name}: no placement order ({order.status})")
         return
@@ -71,7 +71,7 @@ def main() -> None:
         print(f"{head}: polish {tries} trials: {polished.makespan}; wall {wall:.1f} s", flush=True)
     for limit in (float(x) for x in args.cpsat.split(",")):
         t0 = time.perf_counter()
-        s = solve(ordered.model, time_limit=limit, hint=start, explain=False)
+        s = solve(ordered.model, SolveParams(time_limit=limit), hint=start, explain=False)
         wall = time.perf_counter() - t0
         assert not s.status.has_solution or not validate(ordered.model, s)
         print(

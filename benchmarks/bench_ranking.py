@@ -3,7 +3,7 @@
 Usage: .venv/bin/python benchmarks/bench_ranking.py [--time-limit S] [--workers N]
        [--nondeterministic] [--objects table,shelf,chair] [--top K] [--max-recipes N]
 
-For each object, ``tmp.plans.rank`` (what ``coassembly solve`` runs): the best-first
+For each object, ``tmp.ranking.rank`` (what ``coassembly solve`` runs): the best-first
 branch and bound over the recipes. Prints each plan (recipe, strategy, makespan,
 bound, status), whether the ranking is proven, how many recipes were scheduled,
 pruned by their bounds or skipped as mirror images, the spread, and the wall time.
@@ -18,8 +18,8 @@ from pathlib import Path
 
 from asp.design import derive_designs
 from asp.task import load_task
-from cpsat import validate
-from tmp.plans import rank
+from cpsat import SolveParams, validate
+from tmp.ranking import rank
 from tmp.scene import load_scene
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -43,10 +43,12 @@ def main() -> None:
             task,
             design,
             scene,
+            SolveParams(
+                time_limit=args.time_limit,
+                workers=args.workers,
+                deterministic=not args.nondeterministic,
+            ),
             top=args.top,
-            time_limit=args.time_limit,
-            workers=args.workers,
-            deterministic=not args.nondeterministic,
             limit=args.max_recipes,
             progress=lambda m, t0=t0: print(
                 f"  [{time.perf_counter() - t0:7.1f} s] {m}", file=sys.stderr
@@ -54,7 +56,7 @@ def main() -> None:
         )
         wall = time.perf_counter() - t0
         for plan in ranking.plans:
-            assert not validate(plan.operations.model, plan.schedule)
+            assert not validate(plan.scheduled_in.model, plan.schedule)
             s = plan.schedule
             print(
                 f"{name} plan {plan.rank}: recipe {plan.recipe.id} strategy {plan.strategy}: "

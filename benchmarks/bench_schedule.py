@@ -9,7 +9,7 @@ Usage: .venv/bin/python benchmarks/bench_schedule.py [--time-limit S] [--skip-ta
 2. The shelf recipe with every T on the top panel and every S90 on the lower panel.
 3. One recipe per object: the concurrent makespan against the sequential lead time
    (the sum of all durations, the seed's measure); the console's recipe scheduled by
-   ``tmp.plans.schedule_by_order`` in ``--console-time-limit`` seconds (default
+   ``tmp.by_order.schedule_by_order`` in ``--console-time-limit`` seconds (default
    CONSOLE_TIME_LIMIT), with ``--console-workers`` (default 1).
 
 ``--objects`` limits parts 2 (the shelf) and 3 to the objects listed.
@@ -27,9 +27,11 @@ from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
 from asp.status import OrderStatus
 from asp.task import load_task
+from cpsat import SolveParams
+from tmp.by_order import schedule_by_order
 from tmp.operations import build_operations
 from tmp.pipeline import schedule_recipe
-from tmp.plans import schedule_by_order, sequential_time
+from tmp.ranked import sequential_time
 from tmp.scene import load_scene
 from tmp.sequence import plan_order, why_no_order
 
@@ -41,15 +43,8 @@ def run(name, recipe, time_limit, workers=1, deterministic=True):
     task = load_task(ROOT / "tasks" / f"{name}.yaml")
     design = derive_designs(task).designs[0]
     t0 = time.perf_counter()
-    res = schedule_recipe(
-        task,
-        design,
-        recipe,
-        load_scene(),
-        time_limit=time_limit,
-        workers=workers,
-        deterministic=deterministic,
-    )
+    params = SolveParams(time_limit=time_limit, workers=workers, deterministic=deterministic)
+    res = schedule_recipe(task, design, recipe, load_scene(), params)
     wall = time.perf_counter() - t0
     assert not res.violations, res.violations
     return res, wall
@@ -137,12 +132,11 @@ def main() -> None:
             continue
         if name == "console":
             # Too large for the search over its 27 anchors: scheduled from clingo's
-            # order as the choose method does (tmp.plans.schedule_by_order),
+            # order as the choose method does (tmp.by_order.schedule_by_order),
             # --console-time-limit seconds in all, with --console-workers.
             t0 = time.perf_counter()
-            result = schedule_by_order(
-                task, design, load_scene(), r, args.console_time_limit, workers=args.console_workers
-            )
+            params = SolveParams(time_limit=args.console_time_limit, workers=args.console_workers)
+            result = schedule_by_order(task, design, load_scene(), r, params)
             wall = time.perf_counter() - t0
             assert result is not None
             s = result[1]

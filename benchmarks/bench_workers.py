@@ -17,7 +17,7 @@ from pathlib import Path
 from asp.design import derive_designs
 from asp.recipes import build_recipe
 from asp.task import load_task
-from cpsat import solve, validate
+from cpsat import SolveParams, solve, validate
 from cpsat.solve import DETERMINISTIC_UNITS_PER_SECOND
 from tmp.bounds import with_bound
 from tmp.operations import build_operations
@@ -42,7 +42,9 @@ def main() -> None:
     budget = DETERMINISTIC_UNITS_PER_SECOND * args.time_limit
     for w in (int(x) for x in args.workers.split(",")):
         t0 = time.perf_counter()
-        s = solve(om.model, time_limit=args.time_limit, workers=w, seed=0, explain=False)
+        s = solve(
+            om.model, SolveParams(time_limit=args.time_limit, workers=w, seed=0), explain=False
+        )
         wall = time.perf_counter() - t0
         assert not s.status.has_solution or not validate(om.model, s)
         print(

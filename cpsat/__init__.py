@@ -1,8 +1,9 @@
 """cpsat: a generic CP-SAT scheduler of choices, intervals, resources and precedences.
 
 It knows nothing of furniture. Describe the problem with the dataclasses of
-:mod:`cpsat.model`, call :func:`solve`, check the result with :func:`validate` and
-draw it with :func:`save_gantt`. No OR-Tools object crosses this boundary.
+:mod:`cpsat.model`, call :func:`solve` (its settings one :class:`SolveParams`), check
+the result with :func:`validate` and draw it with :func:`save_gantt`. No OR-Tools
+object crosses this boundary.
 """
 
 from cpsat.errors import CpsatError as CpsatError
@@ -31,14 +32,16 @@ from cpsat.model import SchedulingModel as SchedulingModel
 from cpsat.model import Span as Span
 from cpsat.model import StartOrder as StartOrder
 from cpsat.model import SumOfEnds as SumOfEnds
+from cpsat.params import DEFAULT_PARAMS as DEFAULT_PARAMS
+from cpsat.params import DEFAULT_SEED as DEFAULT_SEED
+from cpsat.params import DEFAULT_TIME_LIMIT as DEFAULT_TIME_LIMIT
+from cpsat.params import DEFAULT_WORKERS as DEFAULT_WORKERS
+from cpsat.params import SolveParams as SolveParams
 from cpsat.schedule import ObjectiveResult as ObjectiveResult
 from cpsat.schedule import Schedule as Schedule
 from cpsat.schedule import ScheduledOperation as ScheduledOperation
 from cpsat.schedule import ScheduledSpan as ScheduledSpan
 from cpsat.schedule import SolveStatus as SolveStatus
-from cpsat.solve import DEFAULT_SEED as DEFAULT_SEED
-from cpsat.solve import DEFAULT_TIME_LIMIT as DEFAULT_TIME_LIMIT
-from cpsat.solve import DEFAULT_WORKERS as DEFAULT_WORKERS
 from cpsat.solve import reschedule_window as reschedule_window
 from cpsat.solve import retime as retime
 from cpsat.solve import solve as solve

@@ -28,12 +28,13 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from cpsat.greedy import busiest_agent, busiest_ops, gap_ends
 from cpsat.model import SchedulingModel
+from cpsat.params import DEFAULT_PARAMS, SolveParams
 from cpsat.schedule import Schedule, SolveStatus
-from cpsat.solve import DEFAULT_SEED, DETERMINISTIC_UNITS_PER_SECOND, reschedule_window, retime
+from cpsat.solve import DETERMINISTIC_UNITS_PER_SECOND, reschedule_window, retime
 
 OPS_PER_WINDOW = 20
 """int: Operations in the first windows of a sweep, on average: small enough that
@@ -81,12 +82,10 @@ class WindowSearch:
 def improve_windows(
     model: SchedulingModel,
     schedule: Schedule,
+    params: SolveParams | None = None,
     *,
-    time_limit: float | None = None,
     windows: int | None = None,
     deadline: float = math.inf,
-    seed: int = DEFAULT_SEED,
-    workers: int = 1,
 ) -> WindowSearch:
     """Shorten ``schedule`` (of ``model``) by re-solving time windows (module docstring).
 
@@ -96,12 +95,16 @@ def improve_windows(
     about OPS_PER_WINDOW operations, and widen them by GROWTH after a sweep without
     gain, until a window spans the whole schedule. The search stops there, when the
     makespan meets the model's bound (status OPTIMAL) or the busiest agent never idles,
-    when the solves have used ``time_limit`` seconds in all (deterministic time, as in
-    :func:`cpsat.solve`, and SOLVE_SECONDS_PER_OP per operation for each), after
-    ``windows`` solves, or at ``deadline`` on :func:`time.perf_counter` (a backstop; a
-    run it stops is not reproducible). None: no such limit. Each solve is
-    deterministic, with a time limit of SECONDS_PER_OP per operation the window holds
-    on average, or what is left of ``time_limit``.
+    when the solves have used ``params.time_limit`` seconds in all (the effort:
+    deterministic time, as in :func:`cpsat.solve`, and SOLVE_SECONDS_PER_OP per
+    operation for each), after ``windows`` solves, or at ``deadline`` on
+    :func:`time.perf_counter` or after ``params.wall_limit`` seconds of the call
+    (backstops on the clock; a run they stop is not reproducible). None: no such
+    limit; without ``params``, no effort limit either, and each solve has the defaults
+    of :class:`cpsat.SolveParams`. Each solve takes ``params``' workers, seed and mode
+    (deterministic by default, so the search is reproducible), with an effort of
+    SECONDS_PER_OP per operation the window holds on average, or what is left of the
+    search's.
 
     A sweep of windows without gain is followed, unless the schedule is the one the
     last such sweep had, by a sweep of deferrals (module docstring): for each gap,
@@ -111,7 +114,10 @@ def improve_windows(
     """
     best = schedule
     solved = improved = 0
-    left = math.inf if time_limit is None else time_limit
+    left = math.inf if params is None else params.time_limit
+    each = DEFAULT_PARAMS if params is None else params  # the workers, seed and mode of a solve
+    if each.wall_limit is not None:
+        deadline = min(deadline, time.perf_counter() + each.wall_limit)
     if not best.status.has_solution or not best.makespan or not best.operations:
         return WindowSearch(best, 0, 0, 0.0)
     width = best.makespan * min(1.0, OPS_PER_WINDOW / len(best.operations))
@@ -128,15 +134,13 @@ def improve_windows(
                 return WindowSearch(best, solved, improved, width)
             end = gaps[k][0] + width / 2
             size = width / (best.makespan or 1.0) * len(best.operations)
+            effort = min(max(MIN_WINDOW_SECONDS, SECONDS_PER_OP * size), left)
             new = reschedule_window(
                 model,
                 best,
                 end - width,
                 end,
-                time_limit=min(max(MIN_WINDOW_SECONDS, SECONDS_PER_OP * size), left),
-                workers=workers,
-                seed=seed,
-                wall_limit=wall,
+                replace(each, time_limit=effort, wall_limit=wall),
             )
             solved += 1
             left -= _cost(model, new)
@@ -162,10 +166,7 @@ def improve_windows(
                     model,
                     best,
                     {agent: order},
-                    time_limit=min(RETIME_SECONDS, left),
-                    workers=workers,
-                    seed=seed,
-                    wall_limit=wall,
+                    replace(each, time_limit=min(RETIME_SECONDS, left), wall_limit=wall),
                     shorter=True,
                 )
                 solved += 1

@@ -2,6 +2,7 @@
 
 Reproducibility and the time limit
 ----------------------------------
+A solve's settings are one :class:`cpsat.SolveParams`, whose fields are named here.
 Runs are reproducible by default. ``time_limit`` is in seconds either way. With
 ``deterministic=True`` (the default) it becomes a budget of CP-SAT *deterministic
 time* (``max_deterministic_time``, a count of work rather than of seconds) of
@@ -26,10 +27,11 @@ One worker is the default, the count the rate above is calibrated for, and
 ``max_time_in_seconds`` is always set as well: as a wall-clock backstop of
 ``WALL_CLOCK_FACTOR * workers * time_limit + WALL_CLOCK_SLACK`` seconds for
 deterministic runs (a run the backstop stops is not reproducible), as the limit itself
-otherwise. With ``deterministic=False`` the workers run CP-SAT's ordinary parallel
-portfolio: often faster on hard models, not repeatable.
+otherwise. ``wall_limit``, a separate field, caps the whole call further when given.
+With ``deterministic=False`` the workers run CP-SAT's ordinary parallel portfolio:
+often faster on hard models, not repeatable.
 
-A command line's ``--time-limit SECONDS`` maps to ``time_limit=SECONDS``.
+A command line's ``--time-limit SECONDS`` maps to ``SolveParams(time_limit=SECONDS)``.
 
 Lexicographic objectives
 ------------------------
@@ -63,6 +65,7 @@ from cpsat.model import (
     SchedulingModel,
     SumOfEnds,
 )
+from cpsat.params import DEFAULT_PARAMS, SolveParams
 from cpsat.schedule import (
     ObjectiveResult,
     Schedule,
@@ -74,17 +77,8 @@ from cpsat.time import to_seconds, to_ticks
 
 _LOG = logging.getLogger(__name__)
 
-DEFAULT_TIME_LIMIT = 10.0
-"""float: Default time limit, in seconds."""
-
 DETERMINISTIC_UNITS_PER_SECOND = 0.3
 """float: Deterministic time units per second of time limit, in deterministic runs."""
-
-DEFAULT_WORKERS = 1
-"""int: Default number of CP-SAT workers: one, sequential and reproducible."""
-
-DEFAULT_SEED = 0
-"""int: Default random seed of CP-SAT."""
 
 WALL_CLOCK_FACTOR = 5.0
 """float: The wall-clock backstop of a deterministic run, per worker and second of limit."""
@@ -98,16 +92,12 @@ _BOUND_TOLERANCE = 1e-6
 
 def solve(
     model: SchedulingModel,
+    params: SolveParams = DEFAULT_PARAMS,
     *,
-    time_limit: float = DEFAULT_TIME_LIMIT,
-    workers: int = DEFAULT_WORKERS,
-    seed: int = DEFAULT_SEED,
-    deterministic: bool = True,
     hint: Schedule | None = None,
     explain: bool = True,
     export: str | os.PathLike[str] | None = None,
     log: bool = False,
-    wall_limit: float | None = None,
 ) -> Schedule:
     """Schedule ``model``, minimising its objectives lexicographically.
 
@@ -115,15 +105,13 @@ def solve(
     ----------
     model
         The model to schedule; it is checked first.
-    time_limit
-        Seconds for the whole solve: a deterministic budget equivalent to them when
-        ``deterministic``, wall-clock seconds otherwise (see the module documentation).
-    workers
-        CP-SAT workers (``num_workers``).
-    seed
-        CP-SAT's ``random_seed``.
-    deterministic
-        Reproducible runs (see the module documentation).
+    params
+        The effort (``time_limit``: seconds for the whole solve, a deterministic budget
+        equivalent to them when ``deterministic``, wall-clock seconds otherwise), the
+        workers, the seed, the mode and the wall-clock cap of the whole call
+        (``wall_limit``: building the CP-SAT model included, deterministic runs too,
+        one it stops is not reproducible; None: only the backstop of the module
+        documentation, on CP-SAT's own time).
     hint
         A schedule of this or an earlier version of the model, used as a warm start;
         names it has that the model lacks are ignored.
@@ -135,10 +123,6 @@ def solve(
         text), for debugging.
     log
         Send CP-SAT's search log to the ``cpsat.solve`` logger, at level DEBUG.
-    wall_limit
-        A cap on the wall-clock seconds of the whole call, building the CP-SAT model
-        included, deterministic runs too (one it stops is not reproducible); by
-        default only the backstop of the module documentation, on CP-SAT's own time.
 
     Returns
     -------
@@ -148,10 +132,8 @@ def solve(
     Raises
     ------
     ModelError
-        If the model refers to unknown names or has impossible values.
-    ParameterError
-        If ``time_limit`` or ``wall_limit`` is not positive, ``workers`` is below 1 or
-        ``seed`` is negative.
+        If the model refers to unknown names or has impossible values. (Bad settings
+        raise :class:`ParameterError` when the :class:`SolveParams` is made.)
 
     Examples
     --------
@@ -166,56 +148,39 @@ def solve(
     ('optimal', 3.5)
     """
     model.check()
-    _check_parameters(time_limit, workers, seed, wall_limit)
     clock = time.perf_counter()
     builder = Builder(model)
     if hint is not None and hint.status.has_solution:
         _hint_schedule(builder, hint)
-    return _run(
-        model,
-        builder,
-        clock,
-        time_limit,
-        workers,
-        seed,
-        deterministic,
-        wall_limit,
-        log=log,
-        export=export,
-        explain=explain,
-    )
+    return _run(model, builder, clock, params, log=log, export=export, explain=explain)
 
 
 def _run(
     model: SchedulingModel,
     builder: Builder,
     clock: float,
-    time_limit: float,
-    workers: int,
-    seed: int,
-    deterministic: bool,
-    wall_limit: float | None,
+    params: SolveParams,
     *,
     log: bool = False,
     export: str | os.PathLike[str] | None = None,
     explain: bool = False,
 ) -> Schedule:
     """Solve a built model within the budget and assemble the schedule; ``clock`` is
-    when the call began (building counts against ``wall_limit``)."""
-    budget = _Budget(time_limit, workers, deterministic, wall_limit, time.perf_counter() - clock)
-    outcome = _lexicographic(builder, budget, workers, seed, log, export)
+    when the call began (building counts against ``params.wall_limit``)."""
+    budget = _Budget(params, time.perf_counter() - clock)
+    outcome = _lexicographic(builder, budget, params.workers, params.seed, log, export)
     conflict: tuple[Item, ...] = ()
     if outcome.status is SolveStatus.INFEASIBLE and explain:
-        conflict = _explain(model, budget, seed, log)
+        conflict = _explain(model, budget, params.seed, log)
     return _schedule(
         model,
         outcome,
         conflict,
         wall_time=time.perf_counter() - clock,
         deterministic_time=budget.used_deterministic,
-        seed=seed,
-        workers=workers,
-        time_limit=time_limit,
+        seed=params.seed,
+        workers=params.workers,
+        time_limit=params.time_limit,
     )
 
 
@@ -224,12 +189,7 @@ def reschedule_window(
     schedule: Schedule,
     start: float,
     end: float,
-    *,
-    time_limit: float = DEFAULT_TIME_LIMIT,
-    workers: int = DEFAULT_WORKERS,
-    seed: int = DEFAULT_SEED,
-    deterministic: bool = True,
-    wall_limit: float | None = None,
+    params: SolveParams = DEFAULT_PARAMS,
 ) -> Schedule:
     """``schedule`` with the operations that start in ``[start, end)`` scheduled again,
     for the shortest makespan; a large-neighbourhood step (:mod:`cpsat.lns`).
@@ -245,11 +205,11 @@ def reschedule_window(
     may come from a narrower model): the status is OPTIMAL only when the makespan meets
     that bound, FEASIBLE otherwise.
 
-    ``schedule`` must be a schedule of ``model``, with a solution; the parameters are
+    ``schedule`` must be a schedule of ``model``, with a solution; ``params`` are
     those of :func:`solve`, the objective the makespan alone.
     """
     clock = time.perf_counter()
-    builder = _neighbourhood(model, schedule, time_limit, workers, seed, wall_limit)
+    builder = _neighbourhood(model, schedule)
     cp, grain = builder.cp, builder.grain
     shift = cp.new_int_var(-builder.horizon, 0, "window_shift")
     cp.add_hint(shift, 0)
@@ -259,21 +219,15 @@ def reschedule_window(
         _keep_way(builder, op, done)
         at = to_ticks(done.start) // grain
         cp.add(op.start == (at if done.start < start else at + shift))
-    return _never_longer(
-        builder, schedule, clock, time_limit, workers, seed, deterministic, wall_limit
-    )
+    return _never_longer(builder, schedule, clock, params)
 
 
 def retime(
     model: SchedulingModel,
     schedule: Schedule,
     sequences: Mapping[str, Sequence[str]],
+    params: SolveParams = DEFAULT_PARAMS,
     *,
-    time_limit: float = DEFAULT_TIME_LIMIT,
-    workers: int = DEFAULT_WORKERS,
-    seed: int = DEFAULT_SEED,
-    deterministic: bool = True,
-    wall_limit: float | None = None,
     shorter: bool = False,
 ) -> Schedule:
     """The shortest schedule that does what ``schedule`` does, in the same order for
@@ -291,18 +245,18 @@ def retime(
     allow no schedule or nothing shorter is found in the budget.
 
     ``sequences`` maps an agent to every operation of ``schedule`` that it takes
-    part in, each once. With ``shorter``, only schedules shorter than ``schedule`` are
-    sought: CP-SAT then proves quickly that most orders allow none, where finding the
+    part in, each once; ``params`` are those of :func:`solve`. With ``shorter``, only
+    schedules shorter than ``schedule`` are sought: CP-SAT then proves quickly that most orders allow none, where finding the
     best one in such an order takes much longer.
 
     Raises
     ------
     ParameterError
         If a sequence names an unknown agent, or does not list that agent's operations
-        of ``schedule`` exactly once each; or as :func:`solve`.
+        of ``schedule`` exactly once each; or if ``schedule`` has no solution.
     """
     clock = time.perf_counter()
-    builder = _neighbourhood(model, schedule, time_limit, workers, seed, wall_limit)
+    builder = _neighbourhood(model, schedule)
     orders: dict[str, list[str]] = {a.name: [] for a in model.agents}
     for done in sorted(schedule.operations, key=lambda o: (o.start, o.end, o.id)):
         for agent in done.agents:
@@ -323,24 +277,14 @@ def retime(
             builder.cp.add(builder.ops[first].end <= builder.ops[then].start)
     if shorter and schedule.makespan is not None:
         builder.cp.add(builder.makespan < -(-to_ticks(schedule.makespan) // builder.grain))
-    return _never_longer(
-        builder, schedule, clock, time_limit, workers, seed, deterministic, wall_limit
-    )
+    return _never_longer(builder, schedule, clock, params)
 
 
-def _neighbourhood(
-    model: SchedulingModel,
-    schedule: Schedule,
-    time_limit: float,
-    workers: int,
-    seed: int,
-    wall_limit: float | None,
-) -> Builder:
+def _neighbourhood(model: SchedulingModel, schedule: Schedule) -> Builder:
     """The CP-SAT model of a large-neighbourhood step around ``schedule``: the makespan
     as the one objective, ``schedule`` as the hint, its choices fixed and every
     operation present that it schedules, and only those."""
     model.check()
-    _check_parameters(time_limit, workers, seed, wall_limit)
     if not schedule.status.has_solution:
         raise ParameterError("a neighbourhood step needs a schedule with a solution")
     builder = Builder(replace(model, objectives=(Makespan(),)))
@@ -367,20 +311,11 @@ def _keep_way(builder: Builder, op: OpVar, done: ScheduledOperation) -> None:
 
 
 def _never_longer(
-    builder: Builder,
-    schedule: Schedule,
-    clock: float,
-    time_limit: float,
-    workers: int,
-    seed: int,
-    deterministic: bool,
-    wall_limit: float | None,
+    builder: Builder, schedule: Schedule, clock: float, params: SolveParams
 ) -> Schedule:
     """Solve a neighbourhood step's model: its result, or ``schedule`` when that is not
     shorter or has no solution, with the model's static bound and the status it gives."""
-    result = _run(
-        builder.model, builder, clock, time_limit, workers, seed, deterministic, wall_limit
-    )
+    result = _run(builder.model, builder, clock, params)
     if result.makespan is None or (
         schedule.makespan is not None and result.makespan > schedule.makespan
     ):
@@ -389,9 +324,9 @@ def _never_longer(
             schedule,
             wall_time=result.wall_time,
             deterministic_time=result.deterministic_time,
-            seed=seed,
-            workers=workers,
-            time_limit=time_limit,
+            seed=params.seed,
+            workers=params.workers,
+            time_limit=params.time_limit,
         )
     bound = to_seconds(builder.static_ticks)
     makespan = result.makespan or 0.0
@@ -463,21 +398,6 @@ def _lexicographic(
     return _Outcome(status, solution, tuple(stages), lower_bound)
 
 
-def _check_parameters(
-    time_limit: float, workers: int, seed: int, wall_limit: float | None = None
-) -> None:
-    """Reject solve parameters that CP-SAT would misread."""
-    for name, value in (("time_limit", time_limit), ("wall_limit", wall_limit)):
-        if value is None and name == "wall_limit":
-            continue
-        if not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
-            raise ParameterError(f"{name} must be a positive number of seconds, not {value!r}")
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ParameterError(f"workers must be an integer >= 1, not {workers!r}")
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**31:
-        raise ParameterError(f"seed must be an integer in [0, 2**31), not {seed!r}")
-
-
 def _bound(builder: Builder, objective: Objective, bound: float) -> int | None:
     """CP-SAT's bound on an objective in ticks (weights stay as they are); None if none.
 
@@ -492,24 +412,18 @@ def _bound(builder: Builder, objective: Objective, bound: float) -> int | None:
 class _Budget:
     """The time left for the stages of one solve, deterministic and wall-clock."""
 
-    def __init__(
-        self,
-        time_limit: float,
-        workers: int,
-        deterministic: bool,
-        wall_limit: float | None,
-        building: float,
-    ) -> None:
-        self.deterministic = deterministic
+    def __init__(self, params: SolveParams, building: float) -> None:
+        time_limit = params.time_limit
+        self.deterministic = params.deterministic
         self.limit = DETERMINISTIC_UNITS_PER_SECOND * time_limit
         self.wall_limit = time_limit
-        if deterministic:
-            self.wall_limit = WALL_CLOCK_FACTOR * workers * time_limit + WALL_CLOCK_SLACK
+        if params.deterministic:
+            self.wall_limit = WALL_CLOCK_FACTOR * params.workers * time_limit + WALL_CLOCK_SLACK
         self.used_deterministic = 0.0
         self.used_wall = 0.0
-        if wall_limit is not None:
+        if params.wall_limit is not None:
             # The caller's cap is on the whole call: building the CP-SAT model counts.
-            self.wall_limit = min(self.wall_limit, wall_limit)
+            self.wall_limit = min(self.wall_limit, params.wall_limit)
             self.used_wall = building
 
     def spend(self, solver: cp_model.CpSolver) -> None:

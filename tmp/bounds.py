@@ -15,7 +15,7 @@ import math
 from collections import defaultdict
 from dataclasses import dataclass, replace
 
-from cpsat import IdleBefore, Operation, SchedulingModel, solve
+from cpsat import IdleBefore, Operation, SchedulingModel, SolveParams, solve
 from tmp.operations import OperationsModel
 
 RAMP_TIME_LIMIT = 5.0
@@ -192,7 +192,7 @@ def _proven_idle(model: SchedulingModel, agent: str, work: float, time_limit: fl
     """CP-SAT's proven bound on ``agent``'s idle time before it has done ``work``."""
     s = solve(
         replace(model, objectives=(IdleBefore(agent, work),), known_lower_bound=0.0),
-        time_limit=time_limit,
+        SolveParams(time_limit=time_limit),
         explain=False,
     )
     return s.objectives[0].bound if s.objectives and s.objectives[0].bound is not None else 0.0

@@ -15,6 +15,7 @@ from typing import Any
 from asp.errors import AspError
 from asp.status import DesignStatus, RecipeStatus
 from cpsat.errors import CpsatError
+from cpsat.params import SolveParams
 from tmp.errors import TmpError
 from tmp.io import dumps_json
 from tmp.progress import Progress
@@ -493,16 +494,7 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
         return EXIT_UNSOLVED
     task, design, recipe, scene = loaded
     progress.say(f"{task.name}: scheduling recipe {recipe.id} (time limit {args.time_limit})")
-    result = schedule_recipe(
-        task,
-        design,
-        recipe,
-        scene,
-        args.time_limit,
-        args.workers,
-        args.seed,
-        not args.nondeterministic,
-    )
+    result = schedule_recipe(task, design, recipe, scene, _solve_params(args))
     sched = result.schedule
     progress.say(
         f"{task.name}: {sched.status}, makespan {sched.makespan}, bound {sched.lower_bound}"
@@ -560,12 +552,23 @@ def _print_agents(s: Any) -> None:
         print(f"  {a.name:10s} ({a.kind}) busy {busy:7.1f} s, idle {s.makespan - busy:7.1f} s")
 
 
+def _solve_params(args: argparse.Namespace) -> SolveParams:
+    """The solve settings of ``--time-limit``, ``--workers``, ``--seed`` and
+    ``--nondeterministic``."""
+    return SolveParams(
+        time_limit=args.time_limit,
+        workers=args.workers,
+        seed=args.seed,
+        deterministic=not args.nondeterministic,
+    )
+
+
 def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
     from tmp import graph as pg
     from tmp.io import atomic_write, atomic_write_json
     from tmp.outputs import plans_document, with_spots
     from tmp.pipeline import NoDesign, gantt_bytes, load_design, load_scene_or_default
-    from tmp.plans import rank
+    from tmp.ranking import rank
 
     scene = load_scene_or_default(args.scene)
     for r in args.rules:
@@ -584,15 +587,12 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         task,
         design,
         scene,
-        args.rules,
+        _solve_params(args),
+        rules=args.rules,
         top=args.top,
-        time_limit=args.time_limit,
-        workers=args.workers,
-        seed=args.seed,
         progress=progress.say,
         method=args.method,
         sample=args.sample,
-        deterministic=not args.nondeterministic,
         limit=args.max_recipes,
     )
     settings = {
@@ -611,14 +611,14 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         out = Path(args.out)
         for plan in ranking.plans:
             title = f"{task.name} plan {plan.rank}: recipe {plan.recipe.id}, makespan {plan.makespan:.1f} s"
-            charts = gantt_bytes(with_spots(plan.operations, plan.schedule), ("png", "svg"), title)
+            charts = gantt_bytes(
+                with_spots(plan.scheduled_in, plan.schedule), ("png", "svg"), title
+            )
             for fmt, data in charts.items():
                 atomic_write(out / f"plan_{plan.rank}.{fmt}", data)
             anchor = dict(plan.schedule.choices)["anchor"]
-            from tmp.operations import build_operations
-
-            om = build_operations(task, design, scene, plan.recipe)
-            atomic_write(out / f"graph_{plan.rank}.png", pg.draw_png(pg.planning_graph(om, anchor)))
+            graph = pg.planning_graph(plan.recipe_operations, anchor)
+            atomic_write(out / f"graph_{plan.rank}.png", pg.draw_png(graph))
         atomic_write_json(out / "plans.json", doc)
         progress.say(f"{task.name}: wrote {out / 'plans.json'} and {2 * len(ranking.plans)} charts")
     if args.json:
@@ -669,7 +669,7 @@ def _print_ranking(ranking: Any) -> None:
             f"plan {p.rank}: recipe {p.recipe.id} (strategy {p.strategy}), anchor {dict(s.choices)['anchor']}"
         )
         print(f"  {hosted}")
-        from tmp.plans import sequential_time
+        from tmp.ranked import sequential_time
 
         print(
             f"  makespan {s.makespan:.1f} s, bound {s.lower_bound:.1f} s, gap {100 * (s.gap or 0):.1f} % ({s.status}); "

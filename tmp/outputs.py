@@ -11,7 +11,7 @@ from typing import Any
 
 from cpsat import Schedule
 from tmp.operations import OperationsModel, assign_spots
-from tmp.plans import Plan, Ranking, sequential_time
+from tmp.ranked import Plan, Ranking, sequential_time
 
 SCHEMA_VERSION = 1
 
@@ -45,7 +45,7 @@ def waits_for(om: OperationsModel, schedule: Schedule) -> dict[str, list[str]]:
 def plan_document(plan: Plan) -> dict[str, Any]:
     """One plan of ``plans.json``."""
     s = plan.schedule
-    om = plan.operations
+    om = plan.scheduled_in
     after = waits_for(om, s)
     zones = {op.id: list(op.zones) for op in om.model.operations}
     spot_of = {

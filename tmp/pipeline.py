@@ -16,7 +16,7 @@ from asp.design import Design, derive_designs
 from asp.recipes import Recipe, build_recipe, count_without_rules, enumerate_recipes
 from asp.status import DesignStatus, OrderStatus
 from asp.task import Task, load_task
-from cpsat import Schedule, SolveStatus, plot_gantt, validate
+from cpsat import DEFAULT_PARAMS, Schedule, SolveParams, SolveStatus, plot_gantt, validate
 from tmp.errors import TmpError
 from tmp.operations import OperationsModel
 from tmp.scene import DEFAULT_SCENE, Scene, load_scene
@@ -128,45 +128,41 @@ def schedule_recipe(
     design: Design,
     recipe: Recipe,
     scene: Scene,
-    time_limit: float = 10.0,
-    workers: int = 1,
-    seed: int = 0,
-    deterministic: bool = True,
+    params: SolveParams = DEFAULT_PARAMS,
 ) -> Scheduled:
     """Schedule one recipe and validate the result.
 
     A recipe with no placement order under the mating rules (tmp.sequence, clingo) has
     no schedule; that is found out first, in about a second, and said in words. A
     recipe of up to LARGE_RECIPE operations is scheduled by the branch and bound over
-    its anchors (tmp.plans.schedule_one, ``time_limit`` per solve); a larger one (the
-    console's) from clingo's placement order (tmp.plans.schedule_by_order,
-    ``time_limit`` in all), since one solve per anchor would take far too long.
+    its anchors (tmp.best_schedule.schedule_one, ``params`` per solve); a larger one
+    (the console's) from clingo's placement order (tmp.by_order.schedule_by_order,
+    ``params.time_limit`` in all), since one solve per anchor would take far too long.
     """
+    from tmp.best_schedule import no_schedule, schedule_one
+    from tmp.by_order import schedule_by_order
     from tmp.operations import build_operations
-    from tmp.plans import no_schedule, schedule_by_order, schedule_one
     from tmp.sequence import plan_order, why_no_order
 
     whole = build_operations(task, design, scene, recipe)
     if len(whole.model.operations) > LARGE_RECIPE:
-        result = schedule_by_order(
-            task, design, scene, recipe, time_limit, workers, seed, deterministic, own=whole
-        )
+        result = schedule_by_order(task, design, scene, recipe, params, own=whole)
         if result is None:
             # Say why: clingo again, now with the whole time limit to prove there is none.
-            order = plan_order(task, design, whole, timeout=time_limit)
+            order = plan_order(task, design, whole, timeout=params.time_limit)
             reason = (
                 why_no_order(whole, order)
                 if order.status is OrderStatus.NONE
                 else "no placement order found within the time limit"
             )
-            empty = no_schedule(whole.model, seed, workers, time_limit)
+            empty = no_schedule(whole.model, params)
             return Scheduled(whole, empty, (), 0.0, reason)
     else:
-        order = plan_order(task, design, whole, timeout=time_limit)
+        order = plan_order(task, design, whole, timeout=params.time_limit)
         if order.status is OrderStatus.NONE:
-            empty = no_schedule(whole.model, seed, workers, time_limit)
+            empty = no_schedule(whole.model, params)
             return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))
-        result = schedule_one(task, design, scene, recipe, time_limit, workers, seed, deterministic)
+        result = schedule_one(task, design, scene, recipe, params)
     assert result is not None  # without a cutoff there is always a result
     om, schedule = result
     violations: tuple[str, ...] = ()

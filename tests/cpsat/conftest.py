@@ -7,15 +7,17 @@ from typing import Any
 
 import pytest
 
-from cpsat import Schedule, SchedulingModel, solve, validate
+from cpsat import DEFAULT_PARAMS, Schedule, SchedulingModel, SolveParams, solve, validate
 
 
 @pytest.fixture
 def solve_valid() -> Callable[..., Schedule]:
     """``solve`` that also asserts the independent validator accepts the result."""
 
-    def run(model: SchedulingModel, **options: Any) -> Schedule:
-        schedule = solve(model, **options)
+    def run(
+        model: SchedulingModel, params: SolveParams = DEFAULT_PARAMS, **options: Any
+    ) -> Schedule:
+        schedule = solve(model, params, **options)
         if schedule.status.has_solution:
             assert validate(model, schedule) == []
         return schedule

@@ -20,6 +20,7 @@ from cpsat import (
     Precedence,
     Resource,
     SchedulingModel,
+    SolveParams,
     Span,
     solve,
     validate,
@@ -97,8 +98,8 @@ def test_greedy_stuck() -> None:
 def test_wall_limit() -> None:
     model = _model()
     with pytest.raises(ParameterError, match="wall_limit"):
-        solve(model, wall_limit=0)
-    assert solve(model, wall_limit=5).status.has_solution
+        solve(model, SolveParams(wall_limit=0))
+    assert solve(model, SolveParams(wall_limit=5)).status.has_solution
 
 
 def _sliver_model() -> SchedulingModel:

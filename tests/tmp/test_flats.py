@@ -11,12 +11,13 @@ import math
 import pytest
 
 from asp.recipes import build_recipe, enumerate_recipes
-from cpsat import SolveStatus, solve, validate
+from cpsat import SolveParams, SolveStatus, solve, validate
 from tests.shipped import ROOT, SCENE, load
 from tmp.bounds import human_idle_bound, robot_load_bound
+from tmp.by_order import schedule_by_order
 from tmp.mating import MATING_TOLERANCE_DEG, flat_units
 from tmp.operations import build_operations
-from tmp.plans import rank, schedule_by_order
+from tmp.ranking import rank
 from tmp.sequence import approach_in, plan_order
 
 
@@ -75,7 +76,7 @@ def test_a_flat_is_joined_at_its_spot_then_moves_once() -> None:
     order = plan_order(task, design, om)
     assert order.status == "optimal" and "B" not in order.order
     anchored = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
-    s = solve(anchored.model, time_limit=10)
+    s = solve(anchored.model, SolveParams(time_limit=10))
     assert s.status.has_solution and not validate(anchored.model, s)
     at = {op.id: op for op in s.operations}
     moves = [i for i in anchored.info if i.kind == "move" and i.id in at]
@@ -123,7 +124,7 @@ def test_the_human_side_bound_is_sound_with_flats(index: int) -> None:
     recipe = recipes[index]
     order = plan_order(task, design, build_operations(task, design, SCENE, recipe))
     om = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
-    s = solve(om.model, time_limit=20)
+    s = solve(om.model, SolveParams(time_limit=20))
     assert s.status == SolveStatus.OPTIMAL
     assert 0 < human_idle_bound(om) <= s.makespan + 1e-9
     # the tiny flat is robot-bound: the robots' load is the sharper bound, and sound
@@ -134,11 +135,11 @@ def test_the_console_has_a_plan() -> None:
     """The console's recipe is chosen inside CP-SAT in seconds; its plan keeps the
     validator and places each flat with one move."""
     task, design = load("console")
-    ranking = rank(task, design, SCENE, top=1, time_limit=10)
+    ranking = rank(task, design, SCENE, SolveParams(time_limit=10), top=1)
     assert ranking.method == "choose" and len(ranking.plans) == 1, ranking.reason
     plan = ranking.plans[0]
     s = plan.schedule
-    assert not validate(plan.operations.model, s)
+    assert not validate(plan.scheduled_in.model, s)
     assert 0 < s.lower_bound <= s.makespan
     moved = [op.id for op in s.operations if op.id.startswith("move:")]
     assert "move:P_top_mid" in moved and "move:P_top_left" not in moved
@@ -150,11 +151,18 @@ def test_schedule_by_order() -> None:
     a recipe without an order gives None."""
     task, design = load("tiny/flat")
     hosts = {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "A", "E2": "A"}
-    om, s = schedule_by_order(task, design, SCENE, build_recipe(design, hosts), time_limit=4)
+    om, s = schedule_by_order(
+        task, design, SCENE, build_recipe(design, hosts), SolveParams(time_limit=4)
+    )
     assert s.status.has_solution and not validate(om.model, s)
     assert 0 < s.lower_bound <= s.makespan
     hosts.update(E1="D_n", E2="D_s")
-    assert schedule_by_order(task, design, SCENE, build_recipe(design, hosts), 4) is None
+    assert (
+        schedule_by_order(
+            task, design, SCENE, build_recipe(design, hosts), SolveParams(time_limit=4)
+        )
+        is None
+    )
 
 
 def test_schedule_a_console_recipe_from_the_cli(capsys: pytest.CaptureFixture[str]) -> None:

@@ -13,10 +13,13 @@ from pathlib import Path
 import pytest
 
 from asp.recipes import build_recipe, enumerate_recipes
-from cpsat import solve, validate
+from cpsat import SolveParams, solve, validate
 from tests.shipped import SCENE, load
+from tmp.budget import Budget, order_conflicts
+from tmp.by_order import SWEEP_TRIES, best_anchor
+from tmp.enumerate import Done, breadth_first
 from tmp.operations import MatingRule, build_operations
-from tmp.plans import SWEEP_TRIES, _best_anchor, _breadth_first, _conflicts, _Done, rank
+from tmp.ranking import rank
 from tmp.sequence import (
     COST_UNITS_PER_SECOND,
     approach_in,
@@ -170,7 +173,7 @@ def test_ordered_schedule_and_hint() -> None:
     order = plan_order(task, design, base)
     recipe = build_recipe(design, dict(order.hosts))
     ordered = _ordered(task, design, recipe, order.order)
-    s = solve(ordered.model, time_limit=1)
+    s = solve(ordered.model, SolveParams(time_limit=1))
     assert s.status.has_solution and not validate(ordered.model, s)
     assert s.choice("anchor") == order.anchor
     moves = [op.id for op in sorted(s.operations, key=lambda o: o.start) if op.kind == "move"]
@@ -237,18 +240,18 @@ def test_rank_console_says_why_at_once(tmp_path: Path) -> None:
         ':- host(X,I), bracket(X,"S180"), not component(I,"dowel_6in").\n'
         ':- host(X,I), bracket(X,"T180"), not component(I,"dowel_6in").\n'
     )
-    ranking = rank(task, design, SCENE, top=1, time_limit=30, rules=[rule])
+    ranking = rank(task, design, SCENE, SolveParams(time_limit=30), top=1, rules=[rule])
     assert not ranking.plans and ranking.method == "choose"
     assert "cannot be joined at its spot" in ranking.reason and ranking.scheduled == 0
 
 
 def test_rank_choose_on_the_table() -> None:
     task, design = load("table")
-    ranking = rank(task, design, SCENE, top=2, time_limit=2, method="choose")
+    ranking = rank(task, design, SCENE, SolveParams(time_limit=2), top=2, method="choose")
     assert len(ranking.plans) == 2 and ranking.plans[0].strategy != ranking.plans[1].strategy
     for plan in ranking.plans:
         s = plan.schedule
-        assert not validate(plan.operations.model, s)
+        assert not validate(plan.scheduled_in.model, s)
         assert 0 < s.lower_bound <= s.makespan
         assert s.gap == pytest.approx((s.makespan - s.lower_bound) / s.makespan)
 
@@ -271,13 +274,13 @@ def test_the_anchor_sweep_keeps_the_best_greedy_anchor(name: str) -> None:
     task, design = load(name)
     order = plan_order(task, design, build_operations(task, design, SCENE), timeout=10)
     recipe = build_recipe(design, dict(order.hosts))
-    om, found, swept, spent = _best_anchor(
-        task, design, SCENE, recipe, order, 10.0, 1000, 0, math.inf
+    om, found, swept, spent = best_anchor(
+        task, design, SCENE, recipe, order, Budget(10.0, 0.0), tries=1000, seed=0, deadline=math.inf
     )
     assert om.options("anchor") == (found.anchor,) and is_order(om, found.order)
     assert swept is not None and not validate(in_order(om, found.order).model, swept)
     anchors = build_operations(task, design, SCENE, recipe).options("anchor")
-    conflicts = max(1, _conflicts(10.0) // len(anchors))
+    conflicts = max(1, order_conflicts(10.0) // len(anchors))
 
     def best_greedy(anchor: str) -> float:
         anchored = build_operations(task, design, SCENE, recipe, anchors=(anchor,))
@@ -303,9 +306,9 @@ def test_equal_bounds_take_one_member_of_each_strategy_first() -> None:
     a strategy whose first member misses the bound cannot hold the others back."""
     task, design = load("table")
     recipes = enumerate_recipes(task, design, limit=0).recipes
-    done = [_Done(r, "A" if k < 3 else "B", 479.0) for k, r in enumerate(recipes[:5])]
-    done += [_Done(recipes[5], "C", 476.0), _Done(recipes[6], "C", 476.0)]
-    order = [(d.strategy, d.bound) for d in _breadth_first(done)]
+    done = [Done(r, "A" if k < 3 else "B", 479.0) for k, r in enumerate(recipes[:5])]
+    done += [Done(recipes[5], "C", 476.0), Done(recipes[6], "C", 476.0)]
+    order = [(d.strategy, d.bound) for d in breadth_first(done)]
     assert order == [
         ("C", 476.0),
         ("C", 476.0),

@@ -12,7 +12,7 @@ import pytest
 from asp.design import derive_designs
 from asp.recipes import enumerate_recipes
 from asp.task import load_task
-from cpsat import solve, validate
+from cpsat import SolveParams, solve, validate
 from tmp.bounds import human_idle_bound, ramp_up_idle
 from tmp.cli import main
 from tmp.io import atomic_write
@@ -102,11 +102,11 @@ def test_human_idle_bound_is_sound(name: str) -> None:
     design = derive_designs(task).designs[0]
     for recipe in enumerate_recipes(task, design, limit=0).recipes:
         om = build_operations(task, design, load_scene(), recipe)
-        plain = solve(om.model, time_limit=20)
+        plain = solve(om.model, SolveParams(time_limit=20))
         assert str(plain.status) == "optimal"
         bound = human_idle_bound(om)
         assert bound <= plain.makespan + 1e-9
-        hinted = solve(replace(om.model, known_lower_bound=bound), time_limit=20)
+        hinted = solve(replace(om.model, known_lower_bound=bound), SolveParams(time_limit=20))
         assert hinted.makespan == plain.makespan and not validate(om.model, hinted)
 
 
@@ -119,7 +119,7 @@ def test_ramp_up_bound_is_sound() -> None:
     for recipe in enumerate_recipes(task, design, limit=0).recipes:
         for element in recipe.elements:
             om = build_operations(task, design, load_scene(), recipe, anchors=(element.id,))
-            plain = solve(om.model, time_limit=20, explain=False)
+            plain = solve(om.model, SolveParams(time_limit=20), explain=False)
             if plain.makespan is None:
                 continue
             assert str(plain.status) == "optimal"
@@ -132,20 +132,23 @@ def test_ramp_up_bound_is_sound() -> None:
 def test_branch_and_bound_ranking_equals_scheduling_every_recipe() -> None:
     """The best-first ranking (pruning by bounds, skipping mirror images) gives the same
     best strategies as scheduling every recipe of the tiny task to optimality."""
-    from tmp.plans import rank, schedule_one
+    from tmp.best_schedule import schedule_one
+    from tmp.ranking import rank
 
     task = load_task(ROOT / "tasks" / "tiny" / "two_designs.yaml")
     design = derive_designs(task).designs[0]
     scene = load_scene()
     best: dict[str, float] = {}
     for recipe in enumerate_recipes(task, design, limit=0).recipes:
-        result = schedule_one(task, design, scene, recipe, 10, 1, 0)
+        result = schedule_one(
+            task, design, scene, recipe, SolveParams(time_limit=10, workers=1, seed=0)
+        )
         assert result is not None
         s = result[1]
         if s.makespan is not None:
             assert str(s.status) == "optimal"
             best[recipe.strategy] = min(best.get(recipe.strategy, s.makespan), s.makespan)
-    ranking = rank(task, design, scene, top=2, time_limit=10)
+    ranking = rank(task, design, scene, SolveParams(time_limit=10), top=2)
     assert ranking.proven and ranking.method == "enumerate"
     assert [p.makespan for p in ranking.plans] == sorted(best.values())[:2]
     assert all(best[p.strategy] == p.makespan for p in ranking.plans)

@@ -10,7 +10,7 @@ from asp.design import derive_designs
 from asp.recipes import enumerate_recipes
 from asp.strategies import automorphisms
 from asp.task import load_task
-from cpsat import SolveStatus, is_symmetry, solve, validate
+from cpsat import SolveParams, SolveStatus, is_symmetry, solve, validate
 from tmp.bounds import with_bound
 from tmp.operations import build_operations
 from tmp.scene import load_scene
@@ -87,8 +87,8 @@ def test_breaking_symmetries_keeps_the_optimum() -> None:
     group = symmetry_group(DESIGN, recipe, om, "D_3")
     assert len(group) > 1
     broken = replace(om.model, start_orders=start_orders(DESIGN, om, group))
-    a = solve(om.model, time_limit=10, explain=False)
-    b = solve(broken, time_limit=10, explain=False)
+    a = solve(om.model, SolveParams(time_limit=10), explain=False)
+    b = solve(broken, SolveParams(time_limit=10), explain=False)
     assert a.status is b.status is SolveStatus.OPTIMAL
     assert a.makespan == b.makespan
     assert validate(broken, b) == []

@@ -1,0 +1,195 @@
+"""A recipe's best schedule: branch and bound over its anchors, each anchor's model
+solved by CP-SAT (the enumerate method's step, ``docs/operations.md``), and the small
+helpers every way of scheduling a recipe shares.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+from asp.design import Design
+from asp.recipes import Recipe
+from asp.task import Task
+from cpsat import Schedule, SchedulingModel, SolveParams, SolveStatus, solve, validate
+from tmp.bounds import ramp_up_idle, recipe_bound, with_bound
+from tmp.mating import flat_units
+from tmp.operations import OperationsModel, build_operations
+from tmp.scene import Scene
+from tmp.sequence import plan_order
+from tmp.symmetry import canonical, mirror, start_orders, symmetry_group
+
+
+def no_schedule(model: SchedulingModel, params: SolveParams) -> Schedule:
+    """The result for a model proven to have no schedule without solving it (clingo
+    found no placement order)."""
+    return Schedule(
+        status=SolveStatus.INFEASIBLE,
+        makespan=None,
+        lower_bound=0.0,
+        gap=None,
+        wall_time=0.0,
+        deterministic_time=0.0,
+        agents=model.agents,
+        choices=(),
+        orders=(),
+        operations=(),
+        spans=(),
+        objectives=(),
+        conflict=(),
+        seed=params.seed,
+        workers=params.workers,
+        time_limit=float(params.time_limit),
+    )
+
+
+def schedule_one(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipe: Recipe,
+    params: SolveParams,
+    *,
+    cutoff: float = math.inf,
+    explain: bool = True,
+) -> tuple[OperationsModel, Schedule] | None:
+    """The best schedule of one recipe, validated: branch and bound over the anchor.
+
+    Each anchor gives a smaller model with its own proven bound (tmp.bounds.recipe_bound);
+    anchors are solved from the lowest bound up, each with the whole ``params`` (twice
+    when the symmetry-broken second solve runs; its ``time_limit`` is also clingo's
+    timeout for the anchor's placement order), skipping an anchor whose model is the
+    mirror image of one solved (tmp.symmetry.mirror),
+    and one whose bound is no better than the best makespan found, or than ``cutoff``
+    (a makespan the caller already has elsewhere), is pruned. The result is optimal
+    when every anchor was solved to optimality (or proven infeasible) or pruned; its
+    bound is the least of what was proven per anchor. None when ``cutoff`` pruned
+    every anchor: no schedule of this recipe beats it. Without ``explain``, a recipe with
+    no schedule is not explained (the ranking does not need to know why).
+    """
+    elements = anchors(design, recipe)
+    models = {
+        a: with_bound(build_operations(task, design, scene, recipe, anchors=(a,))) for a in elements
+    }
+    order = sorted(elements, key=lambda a: (models[a].model.known_lower_bound, a))
+    best: tuple[OperationsModel, Schedule] | None = None
+    bounds: list[float] = []
+    closed = True
+    solved: list[str] = []
+    last: Schedule | None = None
+    for a in order:
+        om = models[a]
+        bound = om.model.known_lower_bound
+        incumbent = min(cutoff, best[1].makespan if best is not None else math.inf)
+        if bound >= incumbent - 1e-9:
+            bounds.append(bound)
+            continue
+        # An anchor whose model is the mirror image of one solved has the same optimum.
+        if any(mirror(design, recipe, models[x], recipe, om, (x, a)) for x in solved):
+            continue
+        solved.append(a)
+        if plan_order(task, design, om, timeout=params.time_limit).status == "none":
+            # Proven by clingo: no placement order with this anchor.
+            last = no_schedule(om.model, params)
+            continue
+        s = last = _solve_anchor(design, recipe, om, a, params)
+        closed &= s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE)
+        if s.status == SolveStatus.INFEASIBLE:
+            continue
+        bounds.append(s.lower_bound if s.status.has_solution else bound)
+        if s.status.has_solution:
+            problems = validate(om.model, s)
+            if problems:
+                raise AssertionError(
+                    f"the schedule of {recipe.id} breaks its model: {problems[:3]}"
+                )
+            if best is None or s.makespan < best[1].makespan:
+                best = (om, s)
+    if best is None:
+        if bounds and closed and min(bounds) >= cutoff - 1e-9:
+            return None
+        om = with_bound(build_operations(task, design, scene, recipe))
+        if not explain and last is not None:
+            return om, replace(
+                last, status=SolveStatus.INFEASIBLE if closed else SolveStatus.TIMEOUT
+            )
+        # No anchor has a schedule: say why with the whole model's conflict.
+        return om, solve(om.model, params)
+    om, s = best
+    assert s.makespan is not None
+    bound = min([*bounds, s.makespan])
+    status = SolveStatus.OPTIMAL if closed or bound >= s.makespan - 1e-9 else SolveStatus.FEASIBLE
+    gap = (s.makespan - bound) / s.makespan if s.makespan else 0.0
+    return om, replace(s, status=status, lower_bound=bound, gap=gap)
+
+
+def _solve_anchor(
+    design: Design, recipe: Recipe, om: OperationsModel, anchor: str, params: SolveParams
+) -> Schedule:
+    """One anchor's model, solved; if not closed, solved again with its symmetries broken.
+
+    Before that, the human-side bound is sharpened with the ramp-up idle
+    (tmp.bounds.ramp_up_idle), which may close the gap at once. Breaking symmetries
+    first would make good schedules harder to find; once one is in hand, its canonical
+    image (tmp.symmetry) is the hint of the second solve, which only has to refute the
+    mirror images of one schedule per orbit. Both bounds are bounds of the same
+    optimum: the better is kept.
+    """
+    s = solve(om.model, params, explain=False)
+    if s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE):
+        return s
+    # A sharper human-side bound, worth its short solves only now.
+    ramped = recipe_bound(om, ramp_up_idle(om))
+    if ramped > om.model.known_lower_bound:
+        om = replace(om, model=replace(om.model, known_lower_bound=ramped))
+        s = replace(s, lower_bound=max(s.lower_bound, ramped))
+        if s.makespan is not None and s.lower_bound >= s.makespan - 1e-9:
+            return replace(s, status=SolveStatus.OPTIMAL, lower_bound=s.makespan, gap=0.0)
+    group = symmetry_group(design, recipe, om, anchor)
+    if len(group) < 2:
+        return s
+    broken = replace(om.model, start_orders=start_orders(design, om, group))
+    hint = canonical(s, design, om, group) if s.status.has_solution else None
+    t = solve(broken, params, hint=hint, explain=False)
+    if t.status is SolveStatus.INFEASIBLE:
+        return t
+    best = (
+        t if t.status.has_solution and (not s.status.has_solution or t.makespan < s.makespan) else s
+    )
+    bound = max(s.lower_bound, t.lower_bound)
+    if best.makespan is None:
+        return replace(best, lower_bound=bound)
+    closed = t.status is SolveStatus.OPTIMAL or bound >= best.makespan - 1e-9
+    return replace(
+        best,
+        status=SolveStatus.OPTIMAL if closed else SolveStatus.FEASIBLE,
+        lower_bound=min(bound, best.makespan),
+        gap=(best.makespan - min(bound, best.makespan)) / best.makespan if best.makespan else 0.0,
+        wall_time=s.wall_time + t.wall_time,
+    )
+
+
+def anchors(design: Design, recipe: Recipe) -> list[str]:
+    """The elements of a recipe that may be its anchor: all but the members of flats,
+    which are joined at a spot and placed with their flat."""
+    flats = flat_units(design)
+    return [e.id for e in recipe.elements if e.id not in flats]
+
+
+def proven(s: Schedule, bound: float) -> Schedule:
+    """A schedule with ``bound`` as its proven bound: optimal when it reaches the
+    makespan, with the gap."""
+    assert s.makespan is not None
+    return replace(
+        s,
+        status=SolveStatus.OPTIMAL if bound >= s.makespan - 1e-9 else SolveStatus.FEASIBLE,
+        lower_bound=bound,
+        gap=(s.makespan - bound) / s.makespan if s.makespan else 0.0,
+    )
+
+
+def check_schedule(om: OperationsModel, s: Schedule) -> None:
+    """Stop if a schedule breaks its model (a bug, never an outcome)."""
+    problems = validate(om.model, s)
+    if problems:
+        raise AssertionError(f"the schedule breaks its model: {problems[:3]}")

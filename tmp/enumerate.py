@@ -1,0 +1,257 @@
+"""The enumerate method: a best-first branch and bound over the recipes, each scheduled on
+its own from the lowest proven bound up, until no recipe left can enter the best plans
+(``docs/outputs.md``); each strategy is represented by its best member (members of one
+strategy can differ: in mating, later in motion).
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+
+from asp.design import Design
+from asp.recipes import Recipe
+from asp.strategies import automorphisms, strategy_id
+from asp.task import Task
+from cpsat import Schedule, SolveParams, SolveStatus
+from tmp.best_schedule import schedule_one
+from tmp.bounds import recipe_bound
+from tmp.operations import OperationsModel, build_operations
+from tmp.ranked import Plan, Ranking
+from tmp.scene import Scene
+from tmp.symmetry import mirror
+
+
+@dataclass(frozen=True)
+class Done:
+    """What the branch and bound learnt of one recipe."""
+
+    recipe: Recipe
+    strategy: str
+    bound: float  # recipe_bound of the recipe
+    result: tuple[OperationsModel, Schedule] | None = None  # None: not scheduled
+    why: str = ""  # why it was not scheduled
+    mirror_of: str = ""  # the recipe scheduled whose model is this one's, renamed
+
+
+def rank_enumerated(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipes: Sequence[Recipe],
+    params: SolveParams,
+    *,
+    top: int,
+    say: Callable[[str], None],
+    strategies: int | None,
+    sample: int = 0,
+    limit: int | None = None,
+) -> Ranking:
+    """Best-first branch and bound over the recipes, one plan per strategy.
+
+    Every recipe has a proven bound (``recipe_bound``: the human's side or the robots'
+    load, cheap). Recipes are taken from the lowest bound up (:func:`breadth_first`).
+    The threshold is the ``top``-th best strategy makespan found so far: a recipe whose
+    bound reaches it cannot enter the best ``top``, nor can one whose bound reaches its
+    own strategy's best, so neither is scheduled. The ranking is proven when the plans
+    are optimal and every recipe scheduled but not chosen has a proven bound no better
+    than what it had to beat. Each recipe is scheduled by
+    :func:`tmp.best_schedule.schedule_one` with ``params``; ``sample`` recipes drawn at
+    random (``params.seed``) are scheduled whatever their bounds, for the spread. With
+    ``limit``, at most that many recipes are scheduled (mirror images are free); the
+    rest are reported as unproven when their bounds could have let them rank.
+    ``strategies`` is the count of strategies to report.
+    """
+    group = automorphisms(design)
+    done: list[Done] = []
+    full: dict[str, OperationsModel] = {}  # recipe id -> the recipe's own model
+    for r in recipes:
+        sid = r.strategy or strategy_id(design, group, dict(r.hosts))
+        full[r.id] = build_operations(task, design, scene, r)
+        done.append(Done(r, sid, recipe_bound(full[r.id])))
+    say(f"{task.name}: {len(recipes)} recipes bounded; best-first branch and bound")
+    done = breadth_first(done)
+    if sample:
+        rng = random.Random(params.seed)
+        sampled = set(rng.sample(range(len(done)), min(sample, len(done))))
+    else:
+        sampled = set()
+    done, best = _branch_and_bound(
+        task, design, scene, done, full, params, top=top, say=say, sampled=sampled, limit=limit
+    )
+    by_id = {d.recipe.id: d for d in done}
+    plans = []
+    for k, (sid, (_m, rid)) in enumerate(sorted(best.items(), key=lambda kv: kv[1])[:top], 1):
+        d = by_id[rid]
+        assert d.result is not None
+        om, s = d.result
+        members = sum(1 for x in done if x.strategy == sid and x.result is not None)  # mirrors too
+        plans.append(
+            Plan(
+                k,
+                d.recipe,
+                sid,
+                recipe_operations=full[rid],
+                scheduled_in=om,
+                schedule=s,
+                members_scheduled=members,
+            )
+        )
+    return _ranking(task, done, plans, top, strategies)
+
+
+def _branch_and_bound(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    done: list[Done],
+    full: dict[str, OperationsModel],
+    params: SolveParams,
+    *,
+    top: int,
+    say: Callable[[str], None],
+    sampled: set[int],
+    limit: int | None,
+) -> tuple[list[Done], dict[str, tuple[float, str]]]:
+    """The recipes of ``done`` (in the order taken) with what was learnt of each, and
+    the best makespan of each strategy with the recipe that has it
+    (:func:`rank_enumerated`); the ``sampled`` positions are scheduled whatever their
+    bounds."""
+    done = list(done)
+    best: dict[str, tuple[float, str]] = {}  # strategy -> (makespan, recipe id)
+    count = 0
+    for i, d in enumerate(done):
+        kth = sorted(v for v in best.values())[top - 1][0] if len(best) >= top else math.inf
+        own = best.get(d.strategy, (math.inf, ""))[0]
+        if limit is not None and count >= limit:
+            done[i] = replace(d, why="limit")
+            continue
+        if i not in sampled:
+            if d.bound >= kth - 1e-9:
+                done[i] = replace(d, why="pruned")
+                continue
+            if d.bound >= own - 1e-9:
+                done[i] = replace(d, why="its strategy has a schedule at its bound")
+                continue
+        twin = next(
+            (
+                x
+                for x in done[:i]
+                if x.strategy == d.strategy
+                and x.result is not None
+                and not x.mirror_of
+                and mirror(design, x.recipe, full[x.recipe.id], d.recipe, full[d.recipe.id])
+            ),
+            None,
+        )
+        if twin is not None:
+            # The same scheduling problem renamed: the same optimum and bound.
+            done[i] = replace(d, result=twin.result, mirror_of=twin.recipe.id)
+            continue
+        cutoff = math.inf if i in sampled else min(kth, own)
+        result = schedule_one(task, design, scene, d.recipe, params, cutoff=cutoff, explain=False)
+        count += 1
+        if result is None:
+            done[i] = replace(d, why="no anchor beats what it had to")
+            continue
+        done[i] = replace(d, result=result)
+        s = result[1]
+        say(
+            f"{task.name}: recipe {d.recipe.id} (strategy {d.strategy}, bound {d.bound:.1f}): "
+            f"{s.status}, makespan {s.makespan}"
+        )
+        if s.status.has_solution and (s.makespan, d.recipe.id) < best.get(
+            d.strategy, (math.inf, "")
+        ):
+            best[d.strategy] = (s.makespan, d.recipe.id)
+    return done, best
+
+
+def _ranking(
+    task: Task, done: list[Done], plans: list[Plan], top: int, strategies: int | None
+) -> Ranking:
+    """The ranking of the plans found, with what the search learnt of every recipe."""
+    unproven = _unproven(done, plans, top)
+    scheduled = [d for d in done if d.result is not None and not d.mirror_of]
+    makespans = [d.result[1].makespan for d in scheduled if d.result[1].status.has_solution]
+    spread = (min(makespans), max(makespans)) if makespans else None
+    return Ranking(
+        task.name,
+        "enumerate",
+        tuple(plans),
+        len(done),
+        strategies,
+        len(scheduled),
+        spread,
+        f"over the {len(makespans)} recipes scheduled",
+        reason="" if plans else _reason(done),
+        proven=bool(plans) and not unproven,
+        unproven=tuple(sorted(set(unproven))),
+        pruned=sum(1 for d in done if d.result is None and d.why != "limit"),
+        unscheduled=sum(1 for d in done if d.why == "limit"),
+        mirrors=sum(1 for d in done if d.mirror_of),
+    )
+
+
+def _unproven(done: list[Done], plans: list[Plan], top: int) -> list[str]:
+    """The recipes that leave the ranking unproven: one not chosen whose proven bound
+    (or, not scheduled within the limit, whose recipe bound) is below what it had to
+    beat, and every plan not proven optimal."""
+    kth = plans[-1].makespan if len(plans) == top else math.inf
+    top_value = {p.strategy: p.makespan for p in plans}
+    unproven = []
+    for d in done:
+        if any(p.recipe.id == d.recipe.id for p in plans):
+            continue
+        needed = top_value.get(d.strategy, kth)
+        if d.result is None:
+            if d.why == "limit" and d.bound < needed - 1e-9:
+                unproven.append(d.recipe.id)
+            continue
+        s = d.result[1]
+        if s.status is not SolveStatus.INFEASIBLE and s.lower_bound < needed - 1e-9:
+            unproven.append(d.recipe.id)
+    unproven += [p.recipe.id for p in plans if p.schedule.status is not SolveStatus.OPTIMAL]
+    return unproven
+
+
+def _reason(done: list[Done]) -> str:
+    """Why the search found no plan."""
+    timed_out = [
+        d.recipe.id
+        for d in done
+        if d.result is not None and d.result[1].status is SolveStatus.TIMEOUT and not d.mirror_of
+    ]
+    left = sum(1 for d in done if d.why == "limit")
+    if timed_out or left:
+        return (
+            f"no schedule found: {_count(len(timed_out), 'recipe')} scheduled without a "
+            f"schedule or a proof within --time-limit ({', '.join(timed_out[:3])}"
+            f"{', ...' if len(timed_out) > 3 else ''}), {left} not scheduled within "
+            "--max-recipes; a longer --time-limit or a larger --max-recipes may find one"
+        )
+    return "no recipe has a schedule (every one is infeasible; see coassembly schedule)"
+
+
+def _count(n: int, noun: str) -> str:
+    """``1 recipe``, ``2 recipes``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
+def breadth_first(done: list[Done]) -> list[Done]:
+    """The recipes from the lowest bound up; among equal bounds, one member of each
+    strategy before a second of any.
+
+    A strategy whose first member misses its bound would otherwise have every other
+    member of that bound scheduled before the next strategy gets a turn, although a
+    schedule of that strategy at the bound would prune them all.
+    """
+    turn: dict[tuple[float, str], int] = {}
+    keyed = []
+    for d in sorted(done, key=lambda d: (d.bound, d.strategy, d.recipe.id)):
+        k = turn.get((d.bound, d.strategy), 0)
+        turn[(d.bound, d.strategy)] = k + 1
+        keyed.append(((d.bound, k, d.strategy, d.recipe.id), d))
+    return [d for _key, d in sorted(keyed, key=lambda kd: kd[0])]

@@ -1,0 +1,88 @@
+"""The best plans: rank recipes by their optimal schedules, one plan per strategy.
+
+Two ways, chosen by the number of recipes (``docs/outputs.md``):
+
+- **enumerate** (up to ENUMERATE_LIMIT recipes, :mod:`tmp.enumerate`): a best-first
+  branch and bound over the recipes, each scheduled on its own
+  (:func:`tmp.best_schedule.schedule_one`) from the lowest proven bound up, until no
+  recipe left can enter the best plans;
+- **choose** (many recipes, the console; :mod:`tmp.choose`): per plan, clingo finds
+  the hosts, the anchor and the placement order, the recipe is scheduled from that
+  order (:mod:`tmp.by_order`), then CP-SAT solves the model with the hosts as
+  choices, hinted with that schedule, for a better plan and a bound over every recipe;
+  the plan's time limit is shared by these searches (:mod:`tmp.budget`).
+
+The result is a :class:`tmp.ranked.Ranking`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from asp.design import Design
+from asp.recipes import count_without_rules, enumerate_recipes
+from asp.task import Task
+from cpsat import DEFAULT_PARAMS, SolveParams
+from tmp.choose import rank_chosen
+from tmp.enumerate import rank_enumerated
+from tmp.ranked import Ranking
+from tmp.scene import Scene
+
+ENUMERATE_LIMIT = 5000
+"""int: Tasks with at most this many recipes are ranked by branch and bound over them."""
+
+
+def rank(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    params: SolveParams = DEFAULT_PARAMS,
+    *,
+    rules: Sequence[str | Path] = (),
+    top: int = 3,
+    progress: Callable[[str], None] | None = None,
+    method: str | None = None,
+    sample: int = 0,
+    limit: int | None = None,
+) -> Ranking:
+    """The ``top`` best plans, one per strategy (module docstring), the hosts under the
+    user's ``rules``.
+
+    ``params.time_limit`` is per CP-SAT solve (enumerate, with the rest of ``params``)
+    or per plan (choose, which sets the effort and the wall-clock cap of each of its
+    searches from it). ``method`` forces ``"enumerate"`` or ``"choose"``; ``sample``
+    random recipes are also scheduled on their own, to report the spread; ``limit``
+    caps the recipes the enumerate method schedules (a count, so that runs stay
+    reproducible). ``progress`` hears what is being done.
+    """
+    say = progress or (lambda _m: None)
+    counted = not rules and task.parts_mode != "manual"
+    many = counted and count_without_rules(design) > ENUMERATE_LIMIT
+    # Without rules the counts are exact at once: do not list recipes the choose method
+    # does not use.
+    first = enumerate_recipes(
+        task, design, rules, limit=1 if many and method != "enumerate" else ENUMERATE_LIMIT + 1
+    )
+    if first.status != "ok":
+        return Ranking(task.name, "enumerate", (), 0, 0, 0, None, "", reason=first.reason)
+    few = not many and first.enumerated <= ENUMERATE_LIMIT and not first.truncated
+    chosen = method or ("enumerate" if few else "choose")
+    if chosen == "enumerate":
+        if not few:
+            first = enumerate_recipes(task, design, rules, limit=0)
+        return rank_enumerated(
+            task,
+            design,
+            scene,
+            first.recipes,
+            params,
+            top=top,
+            say=say,
+            strategies=first.distinct,
+            sample=sample,
+            limit=limit,
+        )
+    return rank_chosen(
+        task, design, scene, params, rules=rules, top=top, say=say, first=first, sample=sample
+    )
