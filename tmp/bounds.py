@@ -16,6 +16,7 @@ from collections import defaultdict
 from dataclasses import dataclass, replace
 
 from cpsat import IdleBefore, Operation, SchedulingModel, SolveParams, solve
+from tmp import ids
 from tmp.operations import OperationsModel
 
 RAMP_TIME_LIMIT = 5.0
@@ -143,7 +144,7 @@ def human_idle_bound(om: OperationsModel, ramp: float = 0.0) -> float:
     for w in host_work(om):
         work[w.bracket].append(w)
     best = math.inf
-    for anchor in om.options("anchor"):
+    for anchor in om.options(ids.ANCHOR):
         load = 0.0
         for op, seconds in unhosted:
             if _present_with(op, anchor):
@@ -170,7 +171,7 @@ def ramp_up_idle(om: OperationsModel, time_limit: float = RAMP_TIME_LIMIT) -> fl
     (CP-SAT's bound, not a schedule found) is what counts.
     """
     humans = [a.name for a in om.model.agents if a.kind == "human"]
-    if len(humans) != 1 or len(om.options("anchor")) != 1:
+    if len(humans) != 1 or len(om.options(ids.ANCHOR)) != 1:
         return 0.0
     human = humans[0]
     kinds = {a.name: a.kind for a in om.model.agents}
@@ -214,14 +215,14 @@ def robot_load_bound(om: OperationsModel) -> float:
         return 0.0
     work: list[tuple[Operation, float]] = []
     for op in model.operations:
-        if any(g.name != "anchor" for g in op.guard):
+        if any(g.name != ids.ANCHOR for g in op.guard):
             continue
         per_option = [
             o.seconds * sum(1 for a in o.agents if kinds.get(a, a) == "robot") for o in op.options
         ]
         if min(per_option) > 0:
             work.append((op, min(per_option)))
-    anchors = om.options("anchor")
+    anchors = om.options(ids.ANCHOR)
     if not anchors:
         return 0.0
     return min(math.fsum(w for op, w in work if _present_with(op, a)) / robots for a in anchors)
@@ -244,4 +245,4 @@ def with_bound(om: OperationsModel) -> OperationsModel:
 
 def _present_with(op: Operation, anchor: str) -> bool:
     """Whether ``op`` is present when ``anchor`` is the anchor (other guards: maybe)."""
-    return not any(g.name == "anchor" and (g.option == anchor) == g.negated for g in op.guard)
+    return not any(g.name == ids.ANCHOR and (g.option == anchor) == g.negated for g in op.guard)

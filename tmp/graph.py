@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import networkx as nx
 
+from tmp import ids
 from tmp.operations import OperationsModel
 
 NODE_TYPES = ("task", "assembly_subtask", "build_subtask", "operation")
@@ -30,15 +31,15 @@ NODE_TYPES = ("task", "assembly_subtask", "build_subtask", "operation")
 def default_anchor(om: OperationsModel) -> str:
     """The element with the most hosted brackets (the first such) among those that may
     be the anchor, a natural base."""
-    anchors = set(om.options("anchor"))
+    anchors = set(om.options(ids.ANCHOR))
     return max((e for e in om.recipe.elements if e.id in anchors), key=lambda e: len(e.brackets)).id
 
 
 def _present(om: OperationsModel, anchor: str) -> set[str]:
     """The operations present when ``anchor`` is the anchor and the others use a spot
     (a guard on any other choice or order is taken to hold)."""
-    choices = {c.name: "spot" for c in om.model.choices if c.name.startswith("route:")}
-    choices["anchor"] = anchor
+    choices = {c.name: ids.ROUTE_SPOT for c in om.model.choices if ids.is_route_choice(c.name)}
+    choices[ids.ANCHOR] = anchor
     return {
         op.id
         for op in om.model.operations
@@ -76,7 +77,7 @@ def planning_graph(om: OperationsModel, anchor: str | None = None) -> nx.DiGraph
     for e in elements:
         where = "object" if e.id == anchor else "build_spot"
         g.add_node(
-            f"build:{e.id}",
+            ids.build_subtask(e.id),
             node_type="build_subtask",
             object=e.id,
             node_info={
@@ -89,7 +90,7 @@ def planning_graph(om: OperationsModel, anchor: str | None = None) -> nx.DiGraph
         )
     in_assembly: set[str] = set()
     for a in sorted(om.assemblies, key=lambda a: (rank[a.host] + rank[a.other], a.id)):
-        node = f"assembly:{a.id}"
+        node = ids.assembly_subtask(a.id)
         g.add_node(
             node,
             node_type="assembly_subtask",
@@ -103,11 +104,11 @@ def planning_graph(om: OperationsModel, anchor: str | None = None) -> nx.DiGraph
         )
         g.add_edge("task", node, edge_type="hierarchy")
         for e in (a.host, a.other):
-            g.add_edge(node, f"build:{e}", edge_type="hierarchy")
+            g.add_edge(node, ids.build_subtask(e), edge_type="hierarchy")
             in_assembly.add(e)
     for e in om.recipe.elements:
         if e.id not in in_assembly:
-            g.add_edge("task", f"build:{e.id}", edge_type="hierarchy")
+            g.add_edge("task", ids.build_subtask(e.id), edge_type="hierarchy")
     for op in om.model.operations:
         if op.id not in present:
             continue

@@ -22,6 +22,7 @@ import networkx as nx
 from asp.design import Design
 from asp.task import Vec3
 from cpsat import Guard
+from tmp import ids
 
 MATING_TOLERANCE_DEG = 15.0
 """float: Two insertion directions closer than this can be mated by one straight move."""
@@ -215,7 +216,7 @@ def contradicts(*gs: tuple[Guard, ...]) -> bool:
 
 def host_pairs(guards: Sequence[Guard]) -> tuple[tuple[str, str], ...]:
     """The (bracket, host) picks of host guards."""
-    return tuple(dict.fromkeys((g.name[len("host:") :], g.option or "") for g in guards))
+    return tuple(dict.fromkeys((ids.host_of_choice(g.name), g.option or "") for g in guards))
 
 
 def angle(a: Vec3, b: Vec3) -> float:

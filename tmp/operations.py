@@ -49,6 +49,7 @@ from cpsat import (
     SchedulingModel,
     Span,
 )
+from tmp import ids
 from tmp.errors import TmpError
 from tmp.mating import (
     SAME_DIRECTION_DEG,
@@ -215,11 +216,6 @@ def _options(t: OperationTemplate, scene: Scene) -> tuple[AgentOption, ...]:
     return tuple(AgentOption((a,), s) for a, s in usable)
 
 
-def assembly_id(bracket: str, component: str, attach_point: str) -> str:
-    """The id of the assembly made at a connection: ``T1:D_1.top``."""
-    return f"{bracket}:{component}.{attach_point}"
-
-
 def build_operations(
     task: Task,
     design: Design,
@@ -356,7 +352,7 @@ class _OperationsBuilder:
 
     def hosting(self, x: str, h: str) -> tuple[Guard, ...]:
         """The guard "H hosts X": nothing when the host is fixed."""
-        return (Guard.pick(f"host:{x}", h),) if len(self.cand[x]) > 1 else ()
+        return (Guard.pick(ids.host_choice(x), h),) if len(self.cand[x]) > 1 else ()
 
     def durations(self, kind: str, where: str, **filters: str | None) -> tuple[AgentOption, ...]:
         """The agent options of an operation, from its most specific template."""
@@ -364,9 +360,9 @@ class _OperationsBuilder:
 
     def literal(self, p: str, e: str) -> Guard:
         """The order literal "placement P ends before E moves", declared on first use."""
-        name = f"{p}<move:{e}"
+        name = ids.order_literal(p, e)
         if name not in self.orders:
-            self.orders[name] = OrderLiteral(name, p, f"move:{e}")
+            self.orders[name] = OrderLiteral(name, p, ids.move_op(e))
         return Guard.order(name)
 
     def add(
@@ -408,11 +404,11 @@ class _OperationsBuilder:
         """Each bracket with several possible hosts gets one choice ``host:X``, in bracket order."""
         for x in sorted(self.cand):
             if len(self.cand[x]) > 1:
-                self.choices.append(Choice(f"host:{x}", self.cand[x]))
+                self.choices.append(Choice(ids.host_choice(x), self.cand[x]))
 
     def add_anchor_choice(self) -> None:
         """Exactly one element is the anchor: one of those allowed that is not a flat."""
-        self.choices.append(Choice("anchor", self.anchor_options))
+        self.choices.append(Choice(ids.ANCHOR, self.anchor_options))
 
     def add_route_choice(self, e: str) -> tuple[Guard, ...]:
         """Only an element hosting nothing may go direct (``route:E``); returns its spot guard."""
@@ -421,26 +417,26 @@ class _OperationsBuilder:
             return ()
         # An element that may host nothing may go straight from storage: that transfer is
         # its move, counted once.
-        self.choices.append(Choice(f"route:{e}", ("spot", "direct")))
+        self.choices.append(Choice(ids.route_choice(e), (ids.ROUTE_SPOT, ids.ROUTE_DIRECT)))
         for x in self.may_host[e]:
             self.forbidden.append(
                 Forbidden(
-                    (Guard.pick(f"route:{e}", "direct"), *self.hosting(x, e)),
+                    (Guard.pick(ids.route_choice(e), ids.ROUTE_DIRECT), *self.hosting(x, e)),
                     f"{e} hosts {x}, so it is built at a spot",
                 )
             )
-        return (Guard.pick(f"route:{e}", "spot"),)
+        return (Guard.pick(ids.route_choice(e), ids.ROUTE_SPOT),)
 
     # ------------------------------------------------------------ build sub-tasks
 
     def add_build(self, e: str) -> None:
         """E is built at a spot, or in the object exactly when it is the anchor, before it moves."""
-        is_anchor = Guard.pick("anchor", e)
+        is_anchor = Guard.pick(ids.ANCHOR, e)
         may_anchor = e in self.anchor_options
         route = self.add_route_choice(e)
-        variants = [("spot", (*((~is_anchor,) if may_anchor else ()), *route))]
+        variants = [(ids.SPOT, (*((~is_anchor,) if may_anchor else ()), *route))]
         if may_anchor:
-            variants.append(("object", (is_anchor,)))
+            variants.append((ids.OBJECT, (is_anchor,)))
         ends = [op for loc, g in variants for op in self.add_build_at(e, loc, g)]
         move = self.add_move(e, ends)
         if not self.scene.fixtures_hold:
@@ -448,11 +444,11 @@ class _OperationsBuilder:
 
     def add_build_at(self, e: str, loc: str, g: tuple[Guard, ...]) -> list[str]:
         """Each member's body and brackets are built at ``loc``; returns what the move waits for."""
-        where = "object" if loc == "object" else "build_spot"
+        where = "object" if loc == ids.OBJECT else "build_spot"
         # While one element holds a spot nothing else is built there, so the zone of
         # "the spot where E is built" is E's own zone build:E.
-        zone = "object" if loc == "object" else f"build:{e}"
-        if zone != "object":
+        zone = ids.OBJECT if loc == ids.OBJECT else ids.build_zone(e)
+        if zone != ids.OBJECT:
             self.build_zones.append(zone)
         starts: list[str] = []
         ends: list[str] = []
@@ -464,7 +460,7 @@ class _OperationsBuilder:
                 tx, snap, fastens = self.add_bracket_build(x, m, loc, where, zone, g)
                 starts.append(tx)
                 ends += [snap, *fastens]
-        if loc == "spot" and self.spots:
+        if loc == ids.SPOT and self.spots:
             self.add_span(e, starts, g)
         return ends
 
@@ -474,21 +470,21 @@ class _OperationsBuilder:
         """A member's body comes from storage to its element's build; in the object it is placed."""
         body = self.add(
             Operation(
-                f"transfer:{m}@{loc}",
+                ids.transfer_op(m, loc),
                 "transfer",
                 self.durations("transfer", where, component=self.kind_of[m]),
-                ("storage", zone),
+                (ids.STORAGE, zone),
                 g,
                 f"transfer {m}",
             ),
-            f"build:{m}",
+            ids.build_subtask(m),
             m,
             where,
             component=m,
             label=f"transfer {m}",
         )
         self.bodies[(m, loc)] = body
-        if loc == "object":
+        if loc == ids.OBJECT:
             self.placed[e].append(body)
         return body
 
@@ -499,17 +495,17 @@ class _OperationsBuilder:
         btype = self.design.type_of(x)
         slot, _ap = self.conn_slot[(x, m)]
         gx = (*g, *self.hosting(x, m))
-        at = f"{m}/{loc}"
+        at = ids.at_host(m, loc)
         tx = self.add(
             Operation(
-                f"transfer:{x}@{at}",
+                ids.transfer_op(x, at),
                 "transfer",
                 self.durations("transfer", where, bracket=btype, slot=slot),
-                ("storage", zone),
+                (ids.STORAGE, zone),
                 gx,
                 f"transfer {x}",
             ),
-            f"build:{m}",
+            ids.build_subtask(m),
             m,
             where,
             bracket=x,
@@ -517,14 +513,14 @@ class _OperationsBuilder:
         )
         snap = self.add(
             Operation(
-                f"snap:{x}@{at}",
+                ids.snap_op(x, at),
                 "snap",
                 self.durations("snap", where, bracket=btype, slot=slot, component=self.kind_of[m]),
                 (zone,),
                 gx,
                 f"snap {x}",
             ),
-            f"build:{m}",
+            ids.build_subtask(m),
             m,
             where,
             bracket=x,
@@ -539,12 +535,12 @@ class _OperationsBuilder:
         ]
         fastens = self.add_screws(
             x,
-            f"@{at}",
+            ids.candidate_suffix(at),
             where,
             zone,
             gx,
             (btype, slot, self.kind_of[m]),
-            (f"build:{m}", m, x, None),
+            (ids.build_subtask(m), m, x, None),
             f"in {x}",
             snap,
         )
@@ -570,9 +566,9 @@ class _OperationsBuilder:
         # symmetry break.
         fastens: list[str] = []
         for k, screw in enumerate(_screws(self.task, btype, slot), 1):
-            ids = (f"position:{prefix}:{k}{suffix}", f"fasten:{prefix}:{k}{suffix}")
+            screw_ids = ids.screw_ops(prefix, k, suffix)
             for op_id, op_kind, verb in zip(
-                ids, ("position_screw", "fasten_screw"), ("position", "fasten"), strict=True
+                screw_ids, ("position_screw", "fasten_screw"), ("position", "fasten"), strict=True
             ):
                 self.add(
                     Operation(
@@ -592,24 +588,26 @@ class _OperationsBuilder:
                     host=host,
                     label=f"{verb} {screw} {place}",
                 )
-            self.prec.extend([Precedence(snap, ids[0]), Precedence(ids[0], ids[1])])
+            self.prec.extend(
+                [Precedence(snap, screw_ids[0]), Precedence(screw_ids[0], screw_ids[1])]
+            )
             if k > 1:
                 self.prec.extend(
                     [
-                        Precedence(f"position:{prefix}:{k - 1}{suffix}", ids[0]),
-                        Precedence(f"fasten:{prefix}:{k - 1}{suffix}", ids[1]),
+                        Precedence(ids.screw_ops(prefix, k - 1, suffix)[0], screw_ids[0]),
+                        Precedence(ids.screw_ops(prefix, k - 1, suffix)[1], screw_ids[1]),
                     ]
                 )
-            fastens.append(ids[1])
+            fastens.append(screw_ids[1])
         return fastens
 
     def add_span(self, e: str, starts: Sequence[str], g: tuple[Guard, ...]) -> None:
         """E holds a build spot of the pool from its first transfer until its move."""
         self.spans.append(
             Span(
-                f"spot:{e}",
+                ids.spot_span(e),
                 tuple(starts),
-                (f"move:{e}",),
+                (ids.move_op(e),),
                 (SPOTS,),
                 g,
                 f"a build spot holds {e} from its first transfer until it moves",
@@ -618,20 +616,20 @@ class _OperationsBuilder:
 
     def _not_anchor(self, e: str) -> tuple[Guard, ...]:
         """The guard "E is not the anchor": nothing when it never is."""
-        return (~Guard.pick("anchor", e),) if e in self.anchor_options else ()
+        return (~Guard.pick(ids.ANCHOR, e),) if e in self.anchor_options else ()
 
     def add_move(self, e: str, ends: Sequence[str]) -> str:
         """E moves into the object after its build, unless it is the anchor; returns the move."""
         move = self.add(
             Operation(
-                f"move:{e}",
+                ids.move_op(e),
                 "move",
                 self.durations("move", "object", component=self.kind_of[e]),
-                ("object",),
+                (ids.OBJECT,),
                 self._not_anchor(e),
                 f"move {e}",
             ),
-            f"build:{e}",
+            ids.build_subtask(e),
             e,
             "object",
             label=f"move {with_members(e, self.members[e])} into the object",
@@ -644,21 +642,21 @@ class _OperationsBuilder:
         """The robot holds a moved element while it is fixed, from the move's end with no lag."""
         self.add(
             Operation(
-                f"hold:{e}",
+                ids.hold_op(e),
                 "hold",
                 self.durations("hold", "object", component=self.kind_of[e]),
-                ("object",),
+                (ids.OBJECT,),
                 self._not_anchor(e),
                 f"hold {e}",
             ),
-            f"build:{e}",
+            ids.build_subtask(e),
             e,
             "object",
             label=f"robot holds {e} while it is fixed",
         )
         self.prec.append(
             Precedence(
-                move, f"hold:{e}", reason=f"the robot holds {e} as it places it", max_lag=0.0
+                move, ids.hold_op(e), reason=f"the robot holds {e} as it places it", max_lag=0.0
             )
         )
 
@@ -670,7 +668,7 @@ class _OperationsBuilder:
         others = tuple(h for h in self.cand[x] if h != c)
         if not others:
             return
-        aid = assembly_id(x, c, conn.attach_point)
+        aid = ids.assembly_id(x, c, conn.attach_point)
         directions = self._directions(c, conn.attach_point)
         fixed_host = others[0] if len(self.cand[x]) == 1 else None
         self.asm_infos.append(
@@ -678,7 +676,7 @@ class _OperationsBuilder:
         )
         if all(self.unit(h) != self.unit(c) for h in others):
             ga = (
-                (~Guard.pick(f"host:{x}", c),)
+                (~Guard.pick(ids.host_choice(x), c),)
                 if c in self.cand[x] and len(self.cand[x]) > 1
                 else ()
             )
@@ -686,7 +684,7 @@ class _OperationsBuilder:
         else:
             # Some host is in c's flat (the assembly is made at its spot), some may not be:
             # one candidate operation per host.
-            candidates = [(f"@{h}", (h,), self.hosting(x, h)) for h in others]
+            candidates = [(ids.candidate_suffix(h), (h,), self.hosting(x, h)) for h in others]
         for suffix, hosts, ga in candidates:
             owner = fixed_host or (hosts[0] if suffix else c)
             joint = _Joint(conn, aid, suffix, hosts, ga, owner, directions)
@@ -708,16 +706,16 @@ class _OperationsBuilder:
         """An assembly in a flat is made at its spot, after both members come, before it moves."""
         x, c, h = j.conn.bracket, j.conn.component, j.hosts[0]
         e = self.unit(c)
-        zone = f"build:{e}"
+        zone = ids.build_zone(e)
         snap = self.add_assembly_snap(j, "build_spot", zone, inside=True)
         self.prec += [
-            Precedence(self.bodies[(c, "spot")], snap, reason=f"{c} is at the spot"),
-            Precedence(self.bodies[(h, "spot")], snap, reason=f"{h} is at the spot"),
+            Precedence(self.bodies[(c, ids.SPOT)], snap, reason=f"{c} is at the spot"),
+            Precedence(self.bodies[(h, ids.SPOT)], snap, reason=f"{h} is at the spot"),
             *self._after_bracket_build(j, snap),
         ]
         fastens = self.add_assembly_screws(j, "build_spot", zone, snap)
         self.prec += [
-            Precedence(b, f"move:{e}", reason=f"{e} is joined before it moves")
+            Precedence(b, ids.move_op(e), reason=f"{e} is joined before it moves")
             for b in (snap, *fastens)
         ]
         self.inner[e].append((x, h, c, j.directions))
@@ -725,7 +723,7 @@ class _OperationsBuilder:
     def add_joint_in_object(self, j: _Joint) -> None:
         """An assembly in the object is made once both elements are placed, by the later's move."""
         x, c = j.conn.bracket, j.conn.component
-        snap = self.add_assembly_snap(j, "object", "object", inside=False)
+        snap = self.add_assembly_snap(j, "object", ids.OBJECT, inside=False)
         for p in self.placed[self.unit(c)]:
             self.prec.append(
                 Precedence(p, snap, reason=f"{c} is in place before {j.aid} is snapped")
@@ -741,7 +739,7 @@ class _OperationsBuilder:
                     )
                 )
         self.prec += self._after_bracket_build(j, snap)
-        self.add_assembly_screws(j, "object", "object", snap)
+        self.add_assembly_screws(j, "object", ids.OBJECT, snap)
         self.add_mover_rules(j, snap)
 
     def add_assembly_snap(self, j: _Joint, where: str, zone: str, inside: bool) -> str:
@@ -749,7 +747,7 @@ class _OperationsBuilder:
         x, c = j.conn.bracket, j.conn.component
         return self.add(
             Operation(
-                f"snap:{j.aid}{j.suffix}",
+                ids.assembly_snap_op(j.aid, j.suffix),
                 "snap",
                 self.durations(
                     "snap",
@@ -762,7 +760,7 @@ class _OperationsBuilder:
                 j.guard,
                 f"snap {j.aid}",
             ),
-            f"assembly:{j.aid}",
+            ids.assembly_subtask(j.aid),
             j.owner,
             where,
             bracket=x,
@@ -789,7 +787,7 @@ class _OperationsBuilder:
             zone,
             j.guard,
             (self.design.type_of(x), j.conn.slot, self.kind_of[c]),
-            (f"assembly:{j.aid}", j.owner, x, j.aid),
+            (ids.assembly_subtask(j.aid), j.owner, x, j.aid),
             f"at {j.aid}",
             snap,
             j.host,
@@ -810,7 +808,7 @@ class _OperationsBuilder:
                     for p in self.placed[other]:
                         self.prec.append(
                             Precedence(
-                                f"hold:{mover}",
+                                ids.hold_op(mover),
                                 snap,
                                 (*g, self.literal(p, mover)),
                                 reason=f"{mover}'s move makes {j.aid}",
@@ -830,10 +828,10 @@ class _OperationsBuilder:
                 self.cuts += flat_cuts(e, self.members[e], self.inner[e], self.cand, joining)
         for cut in self.cuts:
             guards = tuple(
-                Guard.pick(f"host:{x}", h) for x, h in cut.hosts if len(self.cand[x]) > 1
+                Guard.pick(ids.host_choice(x), h) for x, h in cut.hosts if len(self.cand[x]) > 1
             )
             # With its hosts fixed, a cut rules out every anchor: no schedule at all.
-            every_anchor = [(Guard.pick("anchor", a),) for a in self.anchor_options]
+            every_anchor = [(Guard.pick(ids.ANCHOR, a),) for a in self.anchor_options]
             for g in [guards] if guards else every_anchor:
                 self.forbidden.append(Forbidden(g, cut.reason))
 
@@ -857,7 +855,7 @@ class _OperationsBuilder:
             if fixed:
                 self.after.append(
                     AfterOneOf(
-                        f"move:{e}",
+                        ids.move_op(e),
                         tuple(p for n in ns for p in self.placed[n]),
                         reason=f"{e} moves after at least one neighbour is in place",
                     )
@@ -886,25 +884,27 @@ class _OperationsBuilder:
     ) -> None:
         """With host choices E follows ``parent:E``: a neighbour under the hosts chosen, or none."""
         may_anchor = e in self.anchor_options
-        self.choices.append(Choice(f"parent:{e}", (*ns, "none") if may_anchor else tuple(ns)))
+        self.choices.append(
+            Choice(ids.parent_choice(e), (*ns, ids.NO_PARENT) if may_anchor else tuple(ns))
+        )
         if may_anchor:
             self.forbidden.append(
                 Forbidden(
-                    (~Guard.pick("anchor", e), Guard.pick(f"parent:{e}", "none")),
+                    (~Guard.pick(ids.ANCHOR, e), Guard.pick(ids.parent_choice(e), ids.NO_PARENT)),
                     f"{e} moves after a neighbour",
                 )
             )
         for n in ns:
-            gp = Guard.pick(f"parent:{e}", n)
+            gp = Guard.pick(ids.parent_choice(e), n)
             if may_anchor:
                 self.forbidden.append(
-                    Forbidden((Guard.pick("anchor", e), gp), f"the anchor {e} does not move")
+                    Forbidden((Guard.pick(ids.ANCHOR, e), gp), f"the anchor {e} does not move")
                 )
             for p in self.placed[n]:
                 self.prec.append(
                     Precedence(
                         p,
-                        f"move:{e}",
+                        ids.move_op(e),
                         (gp,),
                         reason=f"{e} moves after its neighbour {n} is in place",
                     )
@@ -918,7 +918,7 @@ class _OperationsBuilder:
                     guards = (
                         gp,
                         *(
-                            Guard.pick(f"host:{x}", h)
+                            Guard.pick(ids.host_choice(x), h)
                             for x, h in zip(shared[(e, n)], combo, strict=True)
                         ),
                     )
@@ -955,7 +955,7 @@ class _OperationsBuilder:
         # approaches it does not admit while its other element is in place.
         approaches = distinct([d for r in reqs for d in r.directions], SAME_DIRECTION_DEG)
         labels = [fmt_direction(d) for d in approaches]
-        self.choices.append(Choice(f"approach:{e}", tuple(labels)))
+        self.choices.append(Choice(ids.approach_choice(e), tuple(labels)))
         for r in reqs:
             for d, label in zip(approaches, labels, strict=True):
                 if admits(r, d):
@@ -965,7 +965,7 @@ class _OperationsBuilder:
                     f"{r.assembly} needs {fmt_directions(r.directions)}"
                 )
                 rule = MatingRule(e, (r.other,), reason, host_pairs(r.guards), label)
-                self.forbid(rule, (Guard.pick(f"approach:{e}", label), *r.guards))
+                self.forbid(rule, (Guard.pick(ids.approach_choice(e), label), *r.guards))
 
     def forbid(self, rule: MatingRule, guards: tuple[Guard, ...]) -> None:
         """Keep a mating rule, forbidden under ``guards`` for every placement of its neighbours."""

@@ -10,6 +10,7 @@ from dataclasses import replace
 from typing import Any
 
 from cpsat import Schedule
+from tmp import ids
 from tmp.operations import OperationsModel, assign_spots
 from tmp.ranked import Plan, Ranking, sequential_time
 
@@ -49,9 +50,9 @@ def plan_document(plan: Plan) -> dict[str, Any]:
     after = waits_for(om, s)
     zones = {op.id: list(op.zones) for op in om.model.operations}
     spot_of = {
-        sp.id[len("spot:") :]: sp.resource
+        element: sp.resource
         for sp in with_spots(om, s).spans
-        if sp.id.startswith("spot:")
+        if (element := ids.spot_span_element(sp.id)) is not None
     }
     assert s.makespan is not None
     operations = []
@@ -68,7 +69,7 @@ def plan_document(plan: Plan) -> dict[str, Any]:
                 "start": op.start,
                 "end": op.end,
                 "after": after[op.id],
-                "zones": [spot if z.startswith("build:") and spot else z for z in zones[op.id]],
+                "zones": [spot if ids.is_build_zone(z) and spot else z for z in zones[op.id]],
                 "spot": spot,
             }
         )
@@ -86,7 +87,7 @@ def plan_document(plan: Plan) -> dict[str, Any]:
         "gap": s.gap,
         "status": str(s.status),
         "sequential": sequential_time(s),
-        "anchor": dict(s.choices)["anchor"],
+        "anchor": dict(s.choices)[ids.ANCHOR],
         "agents": agents,
         "operations": operations,
     }
@@ -119,13 +120,15 @@ def plans_document(ranking: Ranking, settings: dict[str, Any]) -> dict[str, Any]
 def with_spots(om: OperationsModel, schedule: Schedule) -> Schedule:
     """The schedule with each build-spot span on a concrete spot (for Gantt charts)."""
     spans = [
-        (sp.id[len("spot:") :], sp.start, sp.end)
+        (element, sp.start, sp.end)
         for sp in schedule.spans
-        if sp.id.startswith("spot:")
+        if (element := ids.spot_span_element(sp.id)) is not None
     ]
     spot_of = assign_spots(spans, om.spots)
     renamed = tuple(
-        replace(sp, resource=spot_of[sp.id[len("spot:") :]]) if sp.id.startswith("spot:") else sp
+        sp
+        if (element := ids.spot_span_element(sp.id)) is None
+        else replace(sp, resource=spot_of[element])
         for sp in schedule.spans
     )
     return replace(schedule, spans=renamed)

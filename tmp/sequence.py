@@ -27,6 +27,7 @@ from asp.sequence import HostCost, Mating, Order, find_order
 from asp.task import Task
 from cpsat import Precedence, Schedule
 from cpsat.greedy import greedy_schedule, improve_priorities
+from tmp import ids
 from tmp.bounds import host_work
 from tmp.operations import OperationsModel
 
@@ -80,7 +81,7 @@ def plan_order(
     may not all hold. ``timeout`` is in wall-clock seconds; ``conflicts``, a budget
     in clingo's conflicts, makes an unproven result reproducible.
     """
-    anchors = om.options("anchor")
+    anchors = om.options(ids.ANCHOR)
     return find_order(
         task,
         design,
@@ -163,7 +164,7 @@ def approach_in(om: OperationsModel, element: str, placed: set[str]) -> str | No
     """An approach along which ``element`` can move with ``placed`` in place: ``""`` when
     its approach is no choice, None when no move is possible."""
     rules = [r for r in om.rules_of(element) if placed.issuperset(r.neighbours)]
-    options = om.options(f"approach:{element}")
+    options = om.options(ids.approach_choice(element))
     if not options:
         return None if rules else ""
     return next((a for a in options if all(r.approach not in (None, a) for r in rules)), None)
@@ -232,16 +233,16 @@ def hint_for(
             neighbours[h].add(c)
             neighbours[c].add(h)
     for choice in base.model.choices:
-        kind, _, what = choice.name.partition(":")
+        kind, what = ids.choice_kind(choice.name)
         if choice.name in chosen:
             continue
         if kind == "host":
             chosen[choice.name] = hosts[what]
         elif kind == "parent":
             earlier = [n for n in neighbours[what] if rank[n] < rank[what]]
-            chosen[choice.name] = min(earlier, key=rank.__getitem__) if earlier else "none"
+            chosen[choice.name] = min(earlier, key=rank.__getitem__) if earlier else ids.NO_PARENT
         elif kind == "route":
-            chosen[choice.name] = "spot"
+            chosen[choice.name] = ids.ROUTE_SPOT
     return replace(schedule, choices=tuple(sorted(chosen.items())))
 
 
@@ -306,11 +307,13 @@ def _decided(om: OperationsModel, order: Sequence[str]) -> tuple[dict[str, str],
     its ``before`` element comes first in ``order``."""
     rank = {e: k for k, e in enumerate(order)}
     choices = {c.name: c.options[0] for c in om.model.choices if len(c.options) == 1}
-    choices.update({c.name: "direct" for c in om.model.choices if c.name.startswith("route:")})
+    choices.update(
+        {c.name: ids.ROUTE_DIRECT for c in om.model.choices if ids.is_route_choice(c.name)}
+    )
     for k, e in enumerate(order):
         approach = approach_in(om, e, set(order[:k]))
         if approach:
-            choices[f"approach:{e}"] = approach
+            choices[ids.approach_choice(e)] = approach
     element = {i.id: om.unit(i.element) for i in om.info}
     orders = {o.name: rank[element[o.before]] < rank[element[o.after]] for o in om.model.orders}
     return choices, orders

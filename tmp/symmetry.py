@@ -13,7 +13,6 @@ later than the others of that orbit, then the same within what fixes that elemen
 
 from __future__ import annotations
 
-import re
 from collections.abc import Callable
 from dataclasses import replace
 
@@ -21,9 +20,8 @@ from asp.design import Design
 from asp.recipes import Recipe
 from asp.strategies import Automorphism, act, automorphisms
 from cpsat import Schedule, StartOrder, is_symmetry, maps_onto
+from tmp import ids
 from tmp.operations import OperationsModel
-
-_WORD = r"A-Za-z0-9_"
 
 
 def renaming(design: Design, sigma: Automorphism) -> Callable[[str], str]:
@@ -40,12 +38,7 @@ def renaming(design: Design, sigma: Automorphism) -> Callable[[str], str]:
         image = point_of.get((brk[c.bracket], comp[c.component]))
         if image is not None:
             words[f"{c.component}.{c.attach_point}"] = f"{comp[c.component]}.{image}"
-    changed = {k: v for k, v in words.items() if k != v}
-    if not changed:
-        return lambda text: text
-    keys = sorted(changed, key=lambda k: (-len(k), k))
-    pattern = re.compile(rf"(?<![{_WORD}])(" + "|".join(map(re.escape, keys)) + rf")(?![{_WORD}.])")
-    return lambda text: pattern.sub(lambda m: changed[m.group(1)], text)
+    return ids.renamed(words)
 
 
 def symmetry_group(
@@ -71,7 +64,7 @@ def _chain(design: Design, om: OperationsModel, group: tuple[Automorphism, ...])
     for element, _kind, _config in design.components:
         if len(current) < 2:
             return
-        if f"move:{element}" not in moves:
+        if ids.move_op(element) not in moves:
             continue
         orbit = sorted({sigma.comp()[element] for sigma in current})
         if len(orbit) > 1:
@@ -86,7 +79,9 @@ def start_orders(
     each element moves no later than the others of its orbit."""
     return tuple(
         StartOrder(
-            f"move:{element}", f"move:{other}", f"symmetry: {element} moves no later than {other}"
+            ids.move_op(element),
+            ids.move_op(other),
+            f"symmetry: {element} moves no later than {other}",
         )
         for element, orbit, _group in _chain(design, om, group)
         for other in orbit
@@ -105,7 +100,7 @@ def canonical(
     """
     for element, orbit, current in _chain(design, om, group):
         start = {op.id: op.start for op in schedule.operations}
-        first = min(orbit, key=lambda e: (start[f"move:{e}"], e != element, e))
+        first = min(orbit, key=lambda e: (start[ids.move_op(e)], e != element, e))
         sigma = next(s for s in current if s.comp()[first] == element)
         schedule = _renamed(schedule, renaming(design, sigma))
     return schedule
