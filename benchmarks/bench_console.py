@@ -35,16 +35,15 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
-from asp.design import derive_designs
 from asp.recipes import build_recipe
 from asp.sequence import HostCost, find_order
 from asp.status import OrderStatus
-from asp.task import load_task
 from cpsat import SolveParams, validate
 from tmp.bounds import human_idle_bound
 from tmp.by_order import schedule_by_order
 from tmp.operations import build_operations
 from tmp.outputs import waits_for
+from tmp.pipeline import load_design
 from tmp.ranked import sequential_time
 from tmp.ranking import rank
 from tmp.scene import load_scene
@@ -125,8 +124,7 @@ _WORKER: dict = {}
 
 def _init_worker(task_name: str, no_layout: bool) -> None:
     """Load the task once per worker process of ``--jobs``."""
-    task = load_task(ROOT / "tasks" / f"{task_name}.yaml")
-    _WORKER["design"] = derive_designs(task).designs[0]
+    task, _WORKER["design"] = load_design(ROOT / "tasks" / f"{task_name}.yaml")
     _WORKER["task"] = replace(task, layout=None) if no_layout else task
     _WORKER["scene"] = load_scene()
 
@@ -267,8 +265,7 @@ def main() -> None:
     args = ap.parse_args()
     if args.jobs < 1:
         ap.error(f"--jobs must be at least 1, not {args.jobs}")
-    task = load_task(ROOT / "tasks" / f"{args.task}.yaml")
-    design = derive_designs(task).designs[0]
+    task, design = load_design(ROOT / "tasks" / f"{args.task}.yaml")
     if args.no_layout:
         task = replace(task, layout=None)
     scene = load_scene()

@@ -21,13 +21,12 @@ import argparse
 import time
 from pathlib import Path
 
-from asp.design import derive_designs
 from asp.recipes import build_recipe
-from asp.task import load_task
 from cpsat import SolveParams, improve_windows, solve, validate
 from tmp.bounds import recipe_bound
 from tmp.budget import order_conflicts
 from tmp.operations import build_operations
+from tmp.pipeline import load_design
 from tmp.scene import load_scene
 from tmp.sequence import greedy_for, in_order, plan_order, polish
 
@@ -41,8 +40,7 @@ def main() -> None:
     ap.add_argument("--cpsat", default="6,30", help="CP-SAT time limits, in seconds")
     ap.add_argument("--windows", default="12,60", help="counts of windows re-solved")
     args = ap.parse_args()
-    task = load_task(ROOT / "tasks" / f"{args.task}.yaml")
-    design = derive_designs(task).designs[0]
+    task, design = load_design(ROOT / "tasks" / f"{args.task}.yaml")
     scene = load_scene()
     base = build_operations(task, design, scene)
     order = plan_order(task, design, base, timeout=6.0, conflicts=order_conflicts(60.0))

@@ -16,9 +16,8 @@ import sys
 import time
 from pathlib import Path
 
-from asp.design import derive_designs
-from asp.task import load_task
 from cpsat import SolveParams, validate
+from tmp.pipeline import load_design
 from tmp.ranking import rank
 from tmp.scene import load_scene
 
@@ -36,8 +35,7 @@ def main() -> None:
     args = ap.parse_args()
     scene = load_scene()
     for name in args.objects.split(","):
-        task = load_task(ROOT / "tasks" / f"{name}.yaml")
-        design = derive_designs(task).designs[0]
+        task, design = load_design(ROOT / "tasks" / f"{name}.yaml")
         t0 = time.perf_counter()
         ranking = rank(
             task,

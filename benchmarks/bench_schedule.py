@@ -23,14 +23,12 @@ from pathlib import Path
 
 from bench_console import idle_line
 
-from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
 from asp.status import OrderStatus
-from asp.task import load_task
 from cpsat import SolveParams
 from tmp.by_order import schedule_by_order
 from tmp.operations import build_operations
-from tmp.pipeline import schedule_recipe
+from tmp.pipeline import load_design, schedule_recipe
 from tmp.ranked import sequential_time
 from tmp.scene import load_scene
 from tmp.sequence import plan_order, why_no_order
@@ -40,8 +38,7 @@ CONSOLE_TIME_LIMIT = 60.0
 
 
 def run(name, recipe, time_limit, workers=1, deterministic=True):
-    task = load_task(ROOT / "tasks" / f"{name}.yaml")
-    design = derive_designs(task).designs[0]
+    task, design = load_design(ROOT / "tasks" / f"{name}.yaml")
     t0 = time.perf_counter()
     params = SolveParams(time_limit=time_limit, workers=workers, deterministic=deterministic)
     res = schedule_recipe(task, design, recipe, load_scene(), params)
@@ -63,8 +60,7 @@ def panel_hosted(design):
 
 def shelf_recipe(time_limit: float, opts: dict) -> None:
     """Part 2: the shelf recipe with every T on the top panel, every S90 on the lower."""
-    shelf = load_task(ROOT / "tasks" / "shelf.yaml")
-    sdesign = derive_designs(shelf).designs[0]
+    shelf, sdesign = load_design(ROOT / "tasks" / "shelf.yaml")
     hosts = {}
     for b, t in sdesign.brackets:
         joined = {c.component for c in sdesign.joined(b)}
@@ -97,8 +93,7 @@ def main() -> None:
     args = ap.parse_args()
     objects = args.objects.split(",")
     opts = {"workers": args.workers, "deterministic": not args.nondeterministic}
-    table = load_task(ROOT / "tasks" / "table.yaml")
-    tdesign = derive_designs(table).designs[0]
+    table, tdesign = load_design(ROOT / "tasks" / "table.yaml")
     if not args.skip_table:
         total, proven = 0.0, 0
         for r in enumerate_recipes(table, tdesign, limit=0).recipes:
@@ -114,8 +109,7 @@ def main() -> None:
     if "shelf" in objects:
         shelf_recipe(args.time_limit, opts)
     for name in objects:
-        task = load_task(ROOT / "tasks" / f"{name}.yaml")
-        design = derive_designs(task).designs[0]
+        task, design = load_design(ROOT / "tasks" / f"{name}.yaml")
         r = (
             panel_hosted(design)
             if name != "table"

@@ -14,13 +14,12 @@ import argparse
 import time
 from pathlib import Path
 
-from asp.design import derive_designs
 from asp.recipes import build_recipe
-from asp.task import load_task
 from cpsat import SolveParams, solve, validate
 from cpsat.solve import DETERMINISTIC_UNITS_PER_SECOND
 from tmp.bounds import with_bound
 from tmp.operations import build_operations
+from tmp.pipeline import load_design
 from tmp.scene import load_scene
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -31,8 +30,7 @@ def main() -> None:
     ap.add_argument("--time-limit", type=float, default=150.0)
     ap.add_argument("--workers", default="1,2,4,8")
     args = ap.parse_args()
-    task = load_task(ROOT / "tasks" / "shelf.yaml")
-    design = derive_designs(task).designs[0]
+    task, design = load_design(ROOT / "tasks" / "shelf.yaml")
     hosts = {}
     for b, t in design.brackets:
         joined = sorted({c.component for c in design.joined(b)})

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from asp.design import derive_designs
 from asp.recipes import build_recipe, enumerate_recipes
 from asp.task import parse_task
-from tests.strategies import GeneratedDesign, brute_force_recipes, designs, task_document
+from tests.generators import GeneratedDesign, brute_force_recipes, designs, task_document
 
 
 def _derived_groups(design) -> list:

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from asp.design import derive_designs
 from asp.recipes import enumerate_recipes
 from asp.task import load_task, parse_task
-from tests.strategies import designs, task_document
+from tests.generators import designs, task_document
 from tmp.graph import count_plans, counts, planning_graph, task_plans
 from tmp.operations import build_operations
 from tmp.scene import load_scene

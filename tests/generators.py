@@ -1,4 +1,4 @@
-"""Hypothesis strategies: random designs, the task files that describe them, brute force.
+"""Hypothesis generators: random designs, the task files that describe them, brute force.
 
 A generated design is a set of brackets, each holding distinct attach points of
 components of the right shape. Its task file gives every component its own kind and a
