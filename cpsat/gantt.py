@@ -66,7 +66,7 @@ def plot_gantt(schedule: Schedule, *, title: str | None = None) -> Figure:
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
-    from matplotlib.patches import Patch, Rectangle
+    from matplotlib.patches import Patch
 
     if not schedule.status.has_solution or schedule.makespan is None:
         raise ValueError(f"a schedule with status {schedule.status} has nothing to draw")
@@ -93,6 +93,26 @@ def plot_gantt(schedule: Schedule, *, title: str | None = None) -> Figure:
     per_inch = segment / axis_inches  # seconds of schedule per inch of time axis
     all_axes = figure.subplots(rows, 1, squeeze=False)[:, 0]
 
+    labels = _lane_labels(schedule, lanes, makespan)
+    for index, axes in enumerate(all_axes):
+        window = (index * segment, (index + 1) * segment)
+        _draw_row(axes, schedule, row, labels, window, per_inch, colours)
+    all_axes[-1].set_xlabel("time [s]")
+    handles = [Patch(facecolor=colours[k], label=k) for k in sorted(colours)]
+    handles.append(Patch(facecolor=_IDLE_COLOUR, label="idle"))
+    if any(len(op.agents) > 1 for op in schedule.operations):
+        handles.append(Patch(facecolor="white", edgecolor="black", linewidth=2, label="joint"))
+    figure.legend(handles=handles, loc="outside right upper", fontsize="small")
+    if title is None:
+        title = (
+            f"makespan {makespan:g} s ({schedule.status}, lower bound {schedule.lower_bound:g} s)"
+        )
+    figure.suptitle(title)
+    return figure
+
+
+def _lane_labels(schedule: Schedule, lanes: list[str], makespan: float) -> list[str]:
+    """Each lane's label: an agent with its kind and idle time, or a resource."""
     busy = dict.fromkeys(lanes, 0.0)
     for op in schedule.operations:
         for agent in op.agents:
@@ -107,49 +127,43 @@ def plot_gantt(schedule: Schedule, *, title: str | None = None) -> Figure:
             labels.append(f"{name} ({kind_of[name]})\nidle {idle:.2f} s")
         else:
             labels.append(f"resource {name}")
+    return labels
 
-    for index, axes in enumerate(all_axes):
-        for name in lanes:
-            axes.add_patch(
-                Rectangle(
-                    (0, row[name] - _BAR_HEIGHT / 2),
-                    width,
-                    _BAR_HEIGHT,
-                    facecolor=_IDLE_COLOUR,
-                    edgecolor="none",
-                )
+
+def _draw_row(axes, schedule: Schedule, row, labels, window, per_inch, colours) -> None:
+    """One row of the chart: the idle lanes, then what shows in ``window`` (seconds)."""
+    from matplotlib.patches import Rectangle
+
+    low, high = window
+    width = max(schedule.makespan or 0.0, 1e-3)
+    for name in row:
+        axes.add_patch(
+            Rectangle(
+                (0, row[name] - _BAR_HEIGHT / 2),
+                width,
+                _BAR_HEIGHT,
+                facecolor=_IDLE_COLOUR,
+                edgecolor="none",
             )
-        # Only what shows in this row: a long schedule has thousands of bars.
-        low, high = index * segment, (index + 1) * segment
-        for op in schedule.operations:
-            if op.end < low or op.start > high:
-                continue
-            text = _fit(op.label or op.id, op.seconds / per_inch)
-            for agent in op.agents:
-                joint = len(op.agents) > 1
-                _bar(axes, row[agent], op.start, op.end, text, colours[op.kind], joint)
-        for span in schedule.spans:
-            if span.end < low or span.start > high:
-                continue
-            text = _fit(span.id, (span.end - span.start) / per_inch)
-            _bar(axes, row[span.resource], span.start, span.end, text, "#9e9e9e", False)
-        axes.set_yticks(range(len(lanes)), labels)
-        axes.set_ylim(len(lanes) - 0.5, -0.5)
-        axes.set_xlim(index * segment, (index + 1) * segment)
-        axes.grid(axis="x", color="#cccccc", linewidth=0.5)
-        axes.set_axisbelow(True)
-    all_axes[-1].set_xlabel("time [s]")
-    handles = [Patch(facecolor=colours[k], label=k) for k in sorted(colours)]
-    handles.append(Patch(facecolor=_IDLE_COLOUR, label="idle"))
-    if any(len(op.agents) > 1 for op in schedule.operations):
-        handles.append(Patch(facecolor="white", edgecolor="black", linewidth=2, label="joint"))
-    figure.legend(handles=handles, loc="outside right upper", fontsize="small")
-    if title is None:
-        title = (
-            f"makespan {makespan:g} s ({schedule.status}, lower bound {schedule.lower_bound:g} s)"
         )
-    figure.suptitle(title)
-    return figure
+    # Only what shows in this row: a long schedule has thousands of bars.
+    for op in schedule.operations:
+        if op.end < low or op.start > high:
+            continue
+        text = _fit(op.label or op.id, op.seconds / per_inch)
+        for agent in op.agents:
+            joint = len(op.agents) > 1
+            _bar(axes, row[agent], op.start, op.end, text, colours[op.kind], joint)
+    for span in schedule.spans:
+        if span.end < low or span.start > high:
+            continue
+        text = _fit(span.id, (span.end - span.start) / per_inch)
+        _bar(axes, row[span.resource], span.start, span.end, text, "#9e9e9e", False)
+    axes.set_yticks(range(len(row)), labels)
+    axes.set_ylim(len(row) - 0.5, -0.5)
+    axes.set_xlim(low, high)
+    axes.grid(axis="x", color="#cccccc", linewidth=0.5)
+    axes.set_axisbelow(True)
 
 
 def _fit(text: str, inches: float) -> str:
