@@ -657,13 +657,6 @@ def _solve_ompl(
     from ompl import geometric as og
 
     dim = len(problem.start)
-    space = ob.RealVectorStateSpace(dim)
-    bounds = ob.RealVectorBounds(dim)
-    for k in range(dim):
-        bounds.setLow(k, float(problem.low[k]))
-        bounds.setHigh(k, float(problem.high[k]))
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
     budget_hit = [False]
 
     def guarded(a: Config, b: Config) -> bool:
@@ -675,27 +668,7 @@ def _solve_ompl(
             budget_hit[0] = True  # "blocked" from now on; the termination condition stops
             return False
 
-    def state_valid(s: Any) -> bool:
-        q = tuple(s[:dim])
-        return guarded(q, q)
-
-    class _Motion(ob.MotionValidator):  # type: ignore[misc]
-        def checkMotion(self, s1: Any, s2: Any, *rest: Any) -> bool:  # noqa: N802
-            return guarded(tuple(s1[:dim]), tuple(s2[:dim]))
-
-    si.setStateValidityChecker(state_valid)
-    si.setMotionValidator(_Motion(si))
-    si.setup()
-    start, goal = si.allocState(), si.allocState()
-    for k in range(dim):
-        start[k] = problem.start[k]
-        goal[k] = problem.goal[k]
-    pdef = ob.ProblemDefinition(si)
-    pdef.setStartAndGoalStates(start, goal)
-    planner = og.RRTConnect(si)
-    planner.setRange(max_step)
-    planner.setProblemDefinition(pdef)
-    planner.setup()
+    si, pdef, planner = _ompl_planner(problem, guarded, max_step)
     evaluations = [0]
 
     def stop() -> bool:
@@ -741,3 +714,42 @@ def _solve_ompl(
                 result = shortened
     final = _greedy(result, check) if greedy else result
     return PlanResult(True, tuple(final), iterations, check.calls)
+
+
+def _ompl_planner(problem: _Problem, guarded: Callable[[Config, Config], bool], max_step: float):
+    """OMPL's space, problem and RRT-Connect for ``problem``, every check through
+    ``guarded``: (space information, problem definition, planner)."""
+    from ompl import base as ob
+    from ompl import geometric as og
+
+    dim = len(problem.start)
+    space = ob.RealVectorStateSpace(dim)
+    bounds = ob.RealVectorBounds(dim)
+    for k in range(dim):
+        bounds.setLow(k, float(problem.low[k]))
+        bounds.setHigh(k, float(problem.high[k]))
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+
+    def state_valid(s: Any) -> bool:
+        q = tuple(s[:dim])
+        return guarded(q, q)
+
+    class _Motion(ob.MotionValidator):  # type: ignore[misc]
+        def checkMotion(self, s1: Any, s2: Any, *rest: Any) -> bool:  # noqa: N802
+            return guarded(tuple(s1[:dim]), tuple(s2[:dim]))
+
+    si.setStateValidityChecker(state_valid)
+    si.setMotionValidator(_Motion(si))
+    si.setup()
+    start, goal = si.allocState(), si.allocState()
+    for k in range(dim):
+        start[k] = problem.start[k]
+        goal[k] = problem.goal[k]
+    pdef = ob.ProblemDefinition(si)
+    pdef.setStartAndGoalStates(start, goal)
+    planner = og.RRTConnect(si)
+    planner.setRange(max_step)
+    planner.setProblemDefinition(pdef)
+    planner.setup()
+    return si, pdef, planner
