@@ -35,6 +35,7 @@ from asp.sequence import Order
 from asp.strategies import Automorphism, act, automorphisms, strategy_id
 from asp.task import Task
 from cpsat import Forbidden, Guard, Schedule, SolveParams, solve
+from tmp import ids
 from tmp.best_schedule import check_schedule, proven, schedule_one
 from tmp.bounds import recipe_bound, with_bound
 from tmp.budget import Budget
@@ -219,12 +220,12 @@ def _whole(
         return whole, None
     check_schedule(whole_om, whole)
     hosts = {b: hs[0] for b, hs in whole_om.candidates if len(hs) == 1}
-    hosts.update({n[len("host:") :]: o for n, o in whole.choices if n.startswith("host:")})
+    hosts.update(ids.hosts_chosen(whole.choices))
     ok, core = check_recipe(task, design, rules, hosts) if checked else (True, ())
     if ok:
         return whole, (whole_om, whole, build_recipe(design, hosts))
     return whole, Forbidden(
-        tuple(Guard.pick(f"host:{b}", h) for b, h in core), "rejected by the rules"
+        tuple(Guard.pick(ids.host_choice(b), h) for b, h in core), "rejected by the rules"
     )
 
 
@@ -259,7 +260,7 @@ def _excluded(
 ) -> tuple[Forbidden, tuple[tuple[str, str], ...]]:
     """The cut of CP-SAT and of clingo that exclude the recipe of ``hosts``: the hosts of
     the ``variable`` brackets, together."""
-    cut = Forbidden(tuple(Guard.pick(f"host:{b}", hosts[b]) for b in variable), why)
+    cut = Forbidden(tuple(Guard.pick(ids.host_choice(b), hosts[b]) for b in variable), why)
     return cut, tuple((b, hosts[b]) for b in variable)
 
 

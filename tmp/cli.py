@@ -16,6 +16,7 @@ from asp.errors import AspError
 from asp.status import DesignStatus, RecipeStatus
 from cpsat.errors import CpsatError
 from cpsat.params import SolveParams
+from tmp import ids
 from tmp.errors import TmpError
 from tmp.io import dumps_json
 from tmp.progress import Progress
@@ -616,7 +617,7 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
             )
             for fmt, data in charts.items():
                 atomic_write(out / f"plan_{plan.rank}.{fmt}", data)
-            anchor = dict(plan.schedule.choices)["anchor"]
+            anchor = dict(plan.schedule.choices)[ids.ANCHOR]
             graph = pg.planning_graph(plan.recipe_operations, anchor)
             atomic_write(out / f"graph_{plan.rank}.png", pg.draw_png(graph))
         atomic_write_json(out / "plans.json", doc)
