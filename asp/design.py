@@ -130,7 +130,7 @@ class DesignResult:
         return lines
 
 
-def _instances(task: Task) -> list[tuple[str, str, str | None]]:
+def structural_instances(task: Task) -> list[tuple[str, str, str | None]]:
     """Structural instances (name, kind, fixed configuration or None), in a stable order."""
     if task.layout is not None:
         return [(p.name, p.component, p.configuration) for p in task.layout]
@@ -168,7 +168,7 @@ def _slot_mismatch(task: Task) -> str:
 def design_facts(task: Task) -> list[str]:
     """The input facts of ``design.lp`` (see doc.lp)."""
     facts = []
-    instances = _instances(task)
+    instances = structural_instances(task)
     for name, kind, cfg in instances:
         facts.append(fact("instance", name, kind))
         if cfg is not None:
@@ -291,7 +291,7 @@ def derive_designs(
     why = _slot_mismatch(task)
     if why:
         return DesignResult(DesignStatus.NONE, (), True, 0, f"no design: {why}")
-    instances = _instances(task)
+    instances = structural_instances(task)
     prog = Program(["design.lp"], design_facts(task))
     prog.ground()
 

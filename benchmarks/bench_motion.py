@@ -71,7 +71,7 @@ def plan_all(task_path: str, progress) -> tuple[list[tuple[str, MotionResult]], 
     infos = [i for i in om.info if i.kind in ("transfer", "move")]
     with Simulation(cell) as sim:
         world = Cell(sim, geo, recipe)
-        neighbours = _neighbours(world)
+        neighbours = element_neighbours(world)
         turns: dict[tuple[str, str], int] = {}
         for body in world.units:
             context = neighbours[body][:1]
@@ -111,7 +111,7 @@ def plan_all(task_path: str, progress) -> tuple[list[tuple[str, MotionResult]], 
     return out, meta
 
 
-def _neighbours(world: Cell) -> dict[str, list[str]]:
+def element_neighbours(world: Cell) -> dict[str, list[str]]:
     """Each element's neighbours (elements it makes an assembly with), in recipe order."""
     order = list(world.units)
     out: dict[str, list[str]] = {b: [] for b in order}

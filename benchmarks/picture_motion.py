@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_motion import _neighbours, default_recipe  # noqa: E402
+from bench_motion import default_recipe, element_neighbours  # noqa: E402
 
 from tmp.io import atomic_write  # noqa: E402
 from tmp.motion.cell import load_workcell  # noqa: E402
@@ -69,7 +69,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         world = Cell(sim, geo, recipe)
         if args.body not in world.units:
             ap.error(f"--body: {args.body!r} is not an element's body ({', '.join(world.units)})")
-        context = _neighbours(world)[args.body][:1]
+        context = element_neighbours(world)[args.body][:1]
         if args.kind == "move":
             results = world.move(args.body, args.spot, args.turn, context, hold=True)
             unit = world.units[args.body]

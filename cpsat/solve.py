@@ -11,16 +11,14 @@ depend on the machine or its load; and ``interleave_search`` is on: CP-SAT runs 
 portfolio of strategies in fixed batches, synchronised between batches, so the result
 does not depend on thread timing either. The rate is calibrated so that, with one
 worker (the default), a run that uses its whole budget takes about ``time_limit``
-seconds on the 2-core development machine (one unit took 2.5 to 4.3 s there).
-Interleaving is worth it even on one worker: it proves ft10 optimal in about 9 s,
-which a plain single-worker search does not do in 15 s.
+seconds on the 2-core development machine (docs/scheduler.md has the calibration).
+Interleaving is worth it even on one worker (docs/scheduler.md: ft10).
 
 The same model, seed and number of workers give the same schedule. The number of
 workers is part of the search: interleaved, CP-SAT builds its whole portfolio whatever
 the count and runs ``workers`` of its tasks per batch, so each count is another
-reproducible search. More workers than cores can pay off: on the 2-core machine the
-shelf's hardest recipe is proven optimal at ``time_limit=150`` with four workers (in
-36 s), not with one (docs/scheduler.md, benchmarks/bench_workers.py). The budget is kept to about a batch's work.
+reproducible search. More workers than cores can pay off on a hard model (docs/scheduler.md,
+benchmarks/bench_workers.py). The budget is kept to about a batch's work.
 One worker is the default, the count the rate above is calibrated for, and
 ``deterministic=False`` the choice for every core within a wall-clock limit.
 

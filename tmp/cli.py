@@ -46,6 +46,7 @@ class _UsageError(Exception):
 
 
 def _parser() -> _Parser:
+    """The command line: one subcommand per step of the pipeline."""
     common = _Parser(add_help=False)
     common.add_argument("--quiet", "-q", action="store_true", help="no progress on stderr")
     p = _Parser(
@@ -53,11 +54,20 @@ def _parser() -> _Parser:
         description="Declarative task-and-motion planning for human-robot assembly.",
     )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for add in (_add_check, _add_recipes, _add_graph, _add_plans, _add_schedule, _add_solve):
+        add(sub, common)
+    return p
 
+
+def _add_check(sub, common: _Parser) -> None:
+    """``coassembly check TASK...``."""
     c = sub.add_parser("check", parents=[common], help="validate task files and summarise them")
     c.add_argument("tasks", nargs="+", metavar="TASK")
     c.set_defaults(run=_cmd_check)
 
+
+def _add_recipes(sub, common: _Parser) -> None:
+    """``coassembly recipes TASK``."""
     r = sub.add_parser(
         "recipes", parents=[common], help="derive the design and enumerate the recipes"
     )
@@ -86,6 +96,9 @@ def _parser() -> _Parser:
     )
     r.set_defaults(run=_cmd_recipes)
 
+
+def _add_graph(sub, common: _Parser) -> None:
+    """``coassembly graph TASK``."""
     g = sub.add_parser("graph", parents=[common], help="the planning graph of a recipe")
     g.add_argument("task", metavar="TASK")
     g.add_argument(
@@ -103,6 +116,9 @@ def _parser() -> _Parser:
     g.add_argument("--design", type=_positive, default=None, metavar="N")
     g.set_defaults(run=_cmd_graph)
 
+
+def _add_plans(sub, common: _Parser) -> None:
+    """``coassembly plans TASK``."""
     pl = sub.add_parser(
         "plans", parents=[common], help="task plans: orders of a recipe's operations"
     )
@@ -116,6 +132,9 @@ def _parser() -> _Parser:
     pl.add_argument("--design", type=_positive, default=None, metavar="N")
     pl.set_defaults(run=_cmd_plans)
 
+
+def _add_schedule(sub, common: _Parser) -> None:
+    """``coassembly schedule TASK``."""
     s = sub.add_parser("schedule", parents=[common], help="schedule one recipe with CP-SAT")
     s.add_argument("task", metavar="TASK")
     s.add_argument("--recipe", metavar="ID")
@@ -135,6 +154,9 @@ def _parser() -> _Parser:
     s.add_argument("--design", type=_positive, default=None, metavar="N")
     s.set_defaults(run=_cmd_schedule)
 
+
+def _add_solve(sub, common: _Parser) -> None:
+    """``coassembly solve TASK``."""
     v = sub.add_parser("solve", parents=[common], help="the best plans: task to ranked schedules")
     v.add_argument("task", metavar="TASK")
     v.add_argument(
@@ -179,7 +201,6 @@ def _parser() -> _Parser:
     )
     v.add_argument("--design", type=_positive, default=None, metavar="N")
     v.set_defaults(run=_cmd_solve)
-    return p
 
 
 def _positive_float(text: str) -> float:

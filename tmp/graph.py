@@ -444,7 +444,11 @@ class PlanCount:
     method: str
 
 
-def _constraints(g: nx.DiGraph) -> tuple[list[str], dict[str, set[str]], dict[str, list[set[str]]]]:
+def order_constraints(
+    g: nx.DiGraph,
+) -> tuple[list[str], dict[str, set[str]], dict[str, list[set[str]]]]:
+    """A planning graph's operations (sorted), each one's plain predecessors, and its
+    "after at least one of" groups: what any order of the operations must respect."""
     ops = sorted(n for n, d in g.nodes(data=True) if d["node_type"] == "operation")
     preds: dict[str, set[str]] = {n: set() for n in ops}
     groups: dict[str, dict[int, set[str]]] = {n: defaultdict(set) for n in ops}
@@ -456,16 +460,17 @@ def _constraints(g: nx.DiGraph) -> tuple[list[str], dict[str, set[str]], dict[st
     return ops, preds, {n: list(v.values()) for n, v in groups.items()}
 
 
-def _ready(
+def is_ready(
     n: str, done: set[str], preds: dict[str, set[str]], anyof: dict[str, list[set[str]]]
 ) -> bool:
+    """Whether operation ``n`` may come next once ``done`` are done."""
     return preds[n] <= done and all(grp & done for grp in anyof[n])
 
 
 def task_plans(g: nx.DiGraph) -> Iterator[list[str]]:
     """Task plans lazily: orders of the operations that respect every precedence, with
     each sub-task node (and the task node first) placed just before its first operation."""
-    ops, preds, anyof = _constraints(g)
+    ops, preds, anyof = order_constraints(g)
     parent = {}
     for a, b, d in g.edges(data=True):
         if d["edge_type"] == "hierarchy" and g.nodes[b]["node_type"] == "operation":
@@ -476,7 +481,7 @@ def task_plans(g: nx.DiGraph) -> Iterator[list[str]]:
             yield _with_subtasks(g, order, parent)
             return
         for n in ops:
-            if n not in done and _ready(n, done, preds, anyof):
+            if n not in done and is_ready(n, done, preds, anyof):
                 done.add(n)
                 order.append(n)
                 yield from rec(done, order)
@@ -507,7 +512,7 @@ def count_plans(g: nx.DiGraph, samples: int = 2000, seed: int = 0) -> PlanCount:
     graphs of at most ``EXACT_LIMIT`` operations, otherwise estimated with Knuth's
     estimator (the mean, over random greedy orders, of the product of the number of
     ready operations at each step; unbiased)."""
-    ops, preds, anyof = _constraints(g)
+    ops, preds, anyof = order_constraints(g)
     if len(ops) <= EXACT_LIMIT:
         index = {n: i for i, n in enumerate(ops)}
         memo: dict[int, int] = {}
@@ -521,7 +526,7 @@ def count_plans(g: nx.DiGraph, samples: int = 2000, seed: int = 0) -> PlanCount:
             total = sum(
                 ways(mask | 1 << index[n])
                 for n in ops
-                if n not in done and _ready(n, done, preds, anyof)
+                if n not in done and is_ready(n, done, preds, anyof)
             )
             memo[mask] = total
             return total
@@ -535,7 +540,7 @@ def count_plans(g: nx.DiGraph, samples: int = 2000, seed: int = 0) -> PlanCount:
         done: set[str] = set()
         log_product = 0.0
         while len(done) < len(ops):
-            ready = [n for n in ops if n not in done and _ready(n, done, preds, anyof)]
+            ready = [n for n in ops if n not in done and is_ready(n, done, preds, anyof)]
             log_product += math.log(len(ready))
             done.add(rng.choice(ready))
         logs.append(log_product)

@@ -15,7 +15,7 @@ import networkx as nx
 from hypothesis import given
 from hypothesis import strategies as st
 
-from asp.design import Connection, Design, _instances, derive_designs
+from asp.design import Connection, Design, derive_designs, structural_instances
 from asp.task import parse_task
 
 SLOTS = {
@@ -87,7 +87,7 @@ def symmetric_tasks(draw: st.DrawFn) -> dict:
 
 
 def _brute_force_classes(task) -> int | None:
-    instances = _instances(task)
+    instances = structural_instances(task)
     cfg = {c.name: c for c in task.configurations}
     demands: dict[str, list[tuple[str, str, str]]] = defaultdict(list)
     for name, _kind, cname in instances:

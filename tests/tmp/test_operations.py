@@ -107,15 +107,15 @@ def _excess(om, recipe) -> int:
 
 
 def _random_orders(g, n: int, seed: int):
-    from tmp.graph import _constraints, _ready
+    from tmp.graph import is_ready, order_constraints
 
-    ops, preds, anyof = _constraints(g)
+    ops, preds, anyof = order_constraints(g)
     rng = random.Random(seed)
     for _ in range(n):
         done: set[str] = set()
         order = []
         while len(done) < len(ops):
-            ready = [x for x in ops if x not in done and _ready(x, done, preds, anyof)]
+            ready = [x for x in ops if x not in done and is_ready(x, done, preds, anyof)]
             pick = rng.choice(ready)
             done.add(pick)
             order.append(pick)
