@@ -53,7 +53,7 @@ class OperationTemplate:
 
 
 _BD = "Boothroyd-Dewhurst DFA manual insertion tables (estimate)"
-_NOMINAL = "nominal robot time, replaced by measured motion"
+_NOMINAL = "nominal robot time (measured motion does not set it yet)"
 
 DEFAULT_OPERATIONS: tuple[OperationTemplate, ...] = (
     OperationTemplate("transfer", (("robot", 8.0),), source=_NOMINAL),

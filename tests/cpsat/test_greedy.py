@@ -102,7 +102,7 @@ def test_wall_limit() -> None:
     assert solve(model, SolveParams(wall_limit=5)).status.has_solution
 
 
-def _sliver_model() -> SchedulingModel:
+def sliver_model() -> SchedulingModel:
     """A move the human's work in threes cannot fill: the object work ``a``, then the
     robot's ten-second move ``m`` and the human's hold ``h`` right after it, then ``b``;
     four three-second builds at a spot, free to go anywhere."""
@@ -130,7 +130,7 @@ def test_improve_priorities_closes_the_sliver_before_a_hold() -> None:
     its ten seconds and the human idles one second before the hold: 26 s. Placing the
     fourth build first delays the move by two seconds and the human never idles: 25 s,
     the human's load, so optimal."""
-    model = _sliver_model()
+    model = sliver_model()
     rank = {op: k for k, op in enumerate(["a", "m", "h", "b", "f0", "f1", "f2", "f3"])}
     start = greedy_schedule(model, {}, {}, rank.__getitem__)
     assert start is not None and not validate(model, start)

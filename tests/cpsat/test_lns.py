@@ -21,7 +21,7 @@ from cpsat import (
     validate,
 )
 from cpsat.greedy import greedy_schedule
-from tests.cpsat.test_greedy import _sliver_model
+from tests.cpsat.test_greedy import sliver_model
 from tests.cpsat.test_properties import models
 
 
@@ -30,7 +30,7 @@ def _slivered() -> tuple[SchedulingModel, Schedule]:
     schedule: the object work ``a`` until 4 s, the move from 4 s with three builds in
     it, so the human idles one second before the hold (13 to 14 s), then the hold, the
     last snap and the two other builds: 29 s."""
-    base = _sliver_model()
+    base = sliver_model()
     model = replace(
         base,
         operations=(

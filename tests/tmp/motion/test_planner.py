@@ -324,21 +324,21 @@ def test_the_dense_checker_finds_a_thin_wall_and_passes_free_segments():
 # -- OMPL -----------------------------------------------------------------------------------
 
 
-def _ompl_case() -> str:
+def ompl_case() -> str:
     """One OMPL plan, for the cross-process comparison."""
     return repr(plan_path_ompl(START, GOAL, CLUTTER.sampled, LOWER, UPPER, 11, 2000))
 
 
 @needs_ompl
 def test_ompl_is_reproducible_in_one_process_and_across_processes():
-    first = _ompl_case()
+    first = ompl_case()
     plan_path_ompl(START, GOAL, CLUTTER.sampled, LOWER, UPPER, 4, 2000)  # something between
-    assert _ompl_case() == first
+    assert ompl_case() == first
     child = subprocess.run(
         [
             sys.executable,
             "-c",
-            "from tests.tmp.motion.test_planner import _ompl_case\nprint(_ompl_case())",
+            "from tests.tmp.motion.test_planner import ompl_case\nprint(ompl_case())",
         ],
         cwd=ROOT,
         capture_output=True,
