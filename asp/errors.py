@@ -33,7 +33,3 @@ class RuleFileError(AspError, ValueError):
         self.problem = problem
         where = f"{path}:{line}" if line is not None else path
         super().__init__(f"{where}: {problem}")
-
-
-class UsageError(AspError, ValueError):
-    """A request to the solver functions is inconsistent (a bad option value)."""

@@ -25,7 +25,6 @@ from asp.errors import TaskFileError
 from asp.templates import DEFAULT_OPERATIONS, OPERATION_KINDS, WHERE, OperationTemplate
 
 SHAPES = ("dowel", "panel")
-SLOT_KINDS = ("socket", "corner", "edge")
 SLOT_RE = re.compile(r"^(socket|corner|edge)(?: ([a-z][a-z0-9_]*))?$")
 NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 AGENT_KINDS = ("human", "robot")

@@ -3,7 +3,7 @@
 Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--time-limit 60]
        [--recipes 100] [--per-recipe 30] [--jobs 1] [--seed 0] [--no-layout]
 
-1. ``tmp.ranking.rank(task, SolveParams(time_limit=60), top=1)``, the library call behind
+1. ``tmp.ranking.rank(task, design, scene, SolveParams(time_limit=60), top=1)``, the library call behind
    ``coassembly solve TASK --top 1 --time-limit 60`` (one worker, deterministic), timed
    on the wall clock. With a plan: its makespan, its proven bound and the gap, and the
    plan's own agent loads and longest precedence chain, each checked against the
@@ -39,6 +39,7 @@ from asp.recipes import build_recipe
 from asp.sequence import HostCost, find_order
 from asp.status import OrderStatus
 from cpsat import SolveParams, validate
+from tmp import ids
 from tmp.bounds import human_idle_bound
 from tmp.by_order import schedule_by_order
 from tmp.operations import build_operations
@@ -71,7 +72,7 @@ def plan_figures(plan) -> tuple[dict[str, float], float]:
 
 def solve_60(task, design, scene, time_limit: float) -> None:
     t0 = time.perf_counter()
-    ranking = rank(task, design, scene, top=1, time_limit=time_limit)
+    ranking = rank(task, design, scene, SolveParams(time_limit=time_limit), top=1)
     wall = time.perf_counter() - t0
     base = build_operations(task, design, scene)
     print(f"{task.name}: rank(top=1, time_limit={time_limit:g}): {wall:.1f} s wall", flush=True)
@@ -87,7 +88,7 @@ def solve_60(task, design, scene, time_limit: float) -> None:
     s = plan.schedule
     loads, chain = plan_figures(plan)
     print(
-        f"  plan {plan.recipe.id}, anchor {s.choice('anchor')}: {s.status}, makespan "
+        f"  plan {plan.recipe.id}, anchor {s.choice(ids.ANCHOR)}: {s.status}, makespan "
         f"{s.makespan:.1f} s, bound {s.lower_bound:.1f} s, gap {100 * (s.gap or 0):.2f} %",
         flush=True,
     )
@@ -158,7 +159,7 @@ def random_recipes(args, task, design, scene) -> None:
     n, per_recipe, seed = args.recipes, args.per_recipe, args.seed
     rng = random.Random(seed)
     base = build_operations(task, design, scene)
-    anchors = base.options("anchor")
+    anchors = base.options(ids.ANCHOR)
     counts: Counter[str] = Counter()
     seen: list[tuple] = []
     t0 = time.perf_counter()

@@ -32,6 +32,7 @@ from asp.errors import AspError
 from asp.recipes import enumerate_recipes
 from asp.templates import DEFAULT_OPERATIONS
 from cpsat import SolveParams, SolveStatus, solve
+from tmp import ids
 from tmp.errors import MotionError, SceneFileError
 from tmp.motion.cell import load_workcell
 from tmp.motion.certify import world_box
@@ -90,11 +91,11 @@ def plan_all(task_path: str, progress) -> tuple[list[tuple[str, MotionResult]], 
                         break
                 turn, t, m = chosen
                 turns[(body, spot)] = turn
-                out.append((f"transfer:{body}@spot", t))
-                out.append((f"move:{body}", m[0]))
+                out.append((ids.transfer_op(body, ids.SPOT), t))
+                out.append((ids.move_op(body), m[0]))
                 if hold:
-                    out.append((f"retreat:{body}", m[1]))
-            out.append((f"transfer:{body}@object", world.transfer_anchor(body)))
+                    out.append((f"retreat:{body}", m[1]))  # the hold's robot part (no id yet)
+            out.append((ids.transfer_op(body, ids.OBJECT), world.transfer_anchor(body)))
             progress(f"{body}: anchor transfer done")
         for info in infos:
             if info.kind != "transfer" or info.bracket is None:

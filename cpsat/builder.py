@@ -22,7 +22,7 @@ The encoding, in short:
 Time is counted in *grains*: the greatest common divisor of every duration and lag in
 ticks (one tick when they share none). Models with durations in whole seconds then
 solve in seconds, which matters: CP-SAT is many times slower when every number is a
-hundred times larger (la01: 0.5 s in ticks, 0.04 s in seconds). The one consequence
+hundred times larger (docs/scheduler.md, Ticks). The one consequence
 for the schedule is that its times are multiples of the grain, which only a strict
 order ("``b`` starts before ``a`` ends", a false order literal) can notice.
 

@@ -4,8 +4,8 @@ A schedule from a greedy scheme or a short CP-SAT run often has a few idle gaps 
 no single swap removes, while the whole model is too large for CP-SAT to improve in
 the time there is. One window of the schedule is not: :func:`cpsat.reschedule_window`
 frees the operations that start in it, keeps those before it, and lets those after it
-move earlier together, and CP-SAT solves that in a second or two, often to the best
-the window allows. :func:`improve_windows` aims windows at the idle gaps of the agent
+move earlier together, and CP-SAT solves that quickly, often to the best the window
+allows (BENCHMARKS.md). :func:`improve_windows` aims windows at the idle gaps of the agent
 with the most work, where a shorter schedule has to come from, keeping each
 improvement; after a sweep over the gaps that finds none it widens the windows, since
 a gap that one window cannot close may need more operations moved.
@@ -21,7 +21,7 @@ that gains nothing is followed by a sweep of *deferrals* (:func:`deferred`): the
 busiest agent's last few operations of one kind before a gap each move, in its
 order, to just before the first later operation of its that must follow them, and
 :func:`cpsat.retime` looks for a shorter schedule in the new order (every agent's
-order fixed: a tenth of a second's work).
+order fixed: a small search).
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ from cpsat.solve import DETERMINISTIC_UNITS_PER_SECOND, reschedule_window, retim
 
 OPS_PER_WINDOW = 20
 """int: Operations in the first windows of a sweep, on average: small enough that
-CP-SAT solves a window to the best it allows in about a second."""
+CP-SAT solves a window to the best it allows in a short solve (BENCHMARKS.md)."""
 
 GROWTH = 1.5
 """float: How much wider the windows of the next sweep are, after a sweep without gain."""

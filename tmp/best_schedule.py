@@ -10,6 +10,7 @@ from dataclasses import replace
 
 from asp.design import Design
 from asp.recipes import Recipe
+from asp.status import OrderStatus
 from asp.task import Task
 from cpsat import Schedule, SchedulingModel, SolveParams, SolveStatus, solve, validate
 from tmp.bounds import ramp_up_idle, recipe_bound, with_bound
@@ -88,7 +89,7 @@ def schedule_one(
         if any(mirror(design, recipe, models[x], recipe, om, (x, a)) for x in solved):
             continue
         solved.append(a)
-        if plan_order(task, design, om, timeout=params.time_limit).status == "none":
+        if plan_order(task, design, om, timeout=params.time_limit).status is OrderStatus.NONE:
             # Proven by clingo: no placement order with this anchor.
             last = no_schedule(om.model, params)
             continue

@@ -245,4 +245,5 @@ def with_bound(om: OperationsModel) -> OperationsModel:
 
 def _present_with(op: Operation, anchor: str) -> bool:
     """Whether ``op`` is present when ``anchor`` is the anchor (other guards: maybe)."""
-    return not any(g.name == ids.ANCHOR and (g.option == anchor) == g.negated for g in op.guard)
+    choices = {ids.ANCHOR: anchor}
+    return all(g.holds(choices, {}) for g in op.guard if g.is_set(choices, {}))

@@ -115,8 +115,9 @@ class Budget:
     @classmethod
     def alone(cls, time_limit: float, clock: float) -> Budget:
         """The budget of one recipe scheduled the choose method's way, with no whole
-        model after it: the recipe's own model gets what the whole model would, less
-        the check share."""
+        model after it: the recipe's own model gets its own share and the whole
+        model's rest (everything but the order, schedule, polish, window, refine and
+        check shares)."""
         own = 1.0
         for stage in ("order", "schedule", "polish", "window", "refine", "check"):
             own -= _SHARES[stage]
@@ -141,7 +142,7 @@ class Budget:
         """clingo's budget for the placement order search (:func:`order_conflicts`)."""
         return order_conflicts(self.time_limit)
 
-    def until(self, stage: Stage) -> float:
+    def until(self, stage: Stage) -> float:  # a stage of STAGES ("check" has no end)
         """When ``stage`` ends on the clock: the plan's start and every share up to it."""
         return self.clock + self.seconds(*STAGES[: STAGES.index(stage) + 1])
 

@@ -59,7 +59,7 @@ def schedule_by_order(
     order = plan_order(
         task, design, own, timeout=budget.seconds("order"), conflicts=budget.conflicts()
     )
-    if order.status in ("none", "unknown"):
+    if not order.status.has_order:
         return None
     _placed, options, bound = recipe_schedules(
         task, design, scene, recipe, own=own, order=order, budget=budget, params=params
@@ -218,7 +218,7 @@ def best_anchor(
             found = plan_order(
                 task, design, om, timeout=budget.seconds("order"), conflicts=conflicts
             )
-            if found.status in ("none", "unknown"):
+            if not found.status.has_order:
                 continue
         model = in_order(om, found.order)
         rng = random.Random(seed)

@@ -32,6 +32,7 @@ from asp.recipes import (
     host_domains,
 )
 from asp.sequence import Order
+from asp.status import OrderStatus
 from asp.strategies import Automorphism, act, automorphisms, strategy_id
 from asp.task import Task
 from cpsat import Forbidden, Guard, Schedule, SolveParams, solve
@@ -160,9 +161,9 @@ def _placement_order(
     order = plan_order(
         task, design, base, rules, excluded, budget.seconds("order"), budget.conflicts()
     )
-    if order.status == "none":
+    if order.status is OrderStatus.NONE:
         return None, why_no_order(base, order)
-    if order.status == "unknown":
+    if order.status is OrderStatus.UNKNOWN:
         return None, f"no placement order found within {budget.seconds('order'):.1f} s"
     assert order.cost is not None
     say(
@@ -294,7 +295,7 @@ def _spread(
             if not ok:
                 continue
         own = build_operations(task, design, scene, r)
-        if plan_order(task, design, own, timeout=order_seconds).status == "none":
+        if plan_order(task, design, own, timeout=order_seconds).status is OrderStatus.NONE:
             unordered += 1
             say(f"{task.name}: random recipe {i + 1}/{sample}: no placement order")
             continue

@@ -563,7 +563,7 @@ def _print_schedule(task: Any, recipe: Any, result: Any) -> None:
         f"{task.name} recipe {recipe.id}: {s.status}, makespan {s.makespan:.1f} s, bound {s.lower_bound:.1f} s, "
         f"gap {100 * (s.gap or 0):.1f} %; sequential lead time {result.sequential:.1f} s"
     )
-    print(f"  anchor {s.choice('anchor')}; {len(s.operations)} operations")
+    print(f"  anchor {s.choice(ids.ANCHOR)}; {len(s.operations)} operations")
     _print_agents(s)
 
 
@@ -688,7 +688,7 @@ def _print_ranking(ranking: Any) -> None:
             f"{e.body}+{','.join(e.brackets)}" for e in p.recipe.elements if e.brackets
         )
         print(
-            f"plan {p.rank}: recipe {p.recipe.id} (strategy {p.strategy}), anchor {dict(s.choices)['anchor']}"
+            f"plan {p.rank}: recipe {p.recipe.id} (strategy {p.strategy}), anchor {dict(s.choices)[ids.ANCHOR]}"
         )
         print(f"  {hosted}")
         from tmp.ranked import sequential_time

@@ -25,8 +25,6 @@ import networkx as nx
 from tmp import ids
 from tmp.operations import OperationsModel
 
-NODE_TYPES = ("task", "assembly_subtask", "build_subtask", "operation")
-
 
 def default_anchor(om: OperationsModel) -> str:
     """The element with the most hosted brackets (the first such) among those that may

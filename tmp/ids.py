@@ -60,6 +60,10 @@ def approach_choice(element: str) -> str:
     return f"approach:{element}"
 
 
+HOST, ROUTE, PARENT, APPROACH = "host", "route", "parent", "approach"
+"""str: The kinds of choice that :func:`choice_kind` reads back (besides the anchor)."""
+
+
 def choice_kind(name: str) -> tuple[str, str]:
     """A choice's kind and subject: ``("host", "T1")``, ``("anchor", "")``."""
     kind, _, subject = name.partition(":")
@@ -68,7 +72,7 @@ def choice_kind(name: str) -> tuple[str, str]:
 
 def is_route_choice(name: str) -> bool:
     """Whether ``name`` is a route choice."""
-    return choice_kind(name)[0] == "route"
+    return choice_kind(name)[0] == ROUTE
 
 
 def hosts_chosen(choices: Iterable[tuple[str, str]]) -> dict[str, str]:
@@ -76,7 +80,7 @@ def hosts_chosen(choices: Iterable[tuple[str, str]]) -> dict[str, str]:
     out = {}
     for name, option in choices:
         kind, bracket = choice_kind(name)
-        if kind == "host":
+        if kind == HOST:
             out[bracket] = option
     return out
 
@@ -84,7 +88,7 @@ def hosts_chosen(choices: Iterable[tuple[str, str]]) -> dict[str, str]:
 def host_of_choice(name: str) -> str:
     """The bracket a host choice is for."""
     kind, subject = choice_kind(name)
-    if kind != "host":
+    if kind != HOST:
         raise ValueError(f"{name!r} is not a host choice")
     return subject
 
@@ -131,9 +135,14 @@ def order_literal(before: str, element: str) -> str:
 # -- operations -----------------------------------------------------------------------
 
 
-def assembly_id(bracket: str, component: str, attach_point: str) -> str:
+def attach_point(component: str, point: str) -> str:
+    """An attach point of a component, as ids write it: ``D_1.top``."""
+    return f"{component}.{point}"
+
+
+def assembly_id(bracket: str, component: str, point: str) -> str:
     """The id of the assembly made at a connection: ``T1:D_1.top``."""
-    return f"{bracket}:{component}.{attach_point}"
+    return f"{bracket}:{attach_point(component, point)}"
 
 
 def at_host(host: str, place: str) -> str:

@@ -1,8 +1,8 @@
 """The composition root: task → design → recipe → operations → schedule.
 
-The only module besides the CLI that uses ``asp``, ``cpsat`` and the operations model
-together. Every function takes plain arguments and returns frozen results, so the CLI,
-the benchmarks and the tests share one path through the stages.
+Loading a task and its design, finding a recipe, scheduling one recipe: every function
+takes plain arguments and returns frozen results, so the CLI, the benchmarks and the
+tests share one path through the stages (the ranking is ``tmp.ranking``).
 """
 
 from __future__ import annotations
@@ -133,7 +133,7 @@ def schedule_recipe(
     """Schedule one recipe and validate the result.
 
     A recipe with no placement order under the mating rules (tmp.sequence, clingo) has
-    no schedule; that is found out first, in about a second, and said in words. A
+    no schedule; that is found out first, quickly, and said in words. A
     recipe of up to LARGE_RECIPE operations is scheduled by the branch and bound over
     its anchors (tmp.best_schedule.schedule_one, ``params`` per solve); a larger one
     (the console's) from clingo's placement order (tmp.by_order.schedule_by_order,

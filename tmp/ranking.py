@@ -22,6 +22,7 @@ from pathlib import Path
 
 from asp.design import Design
 from asp.recipes import count_without_rules, enumerate_recipes
+from asp.status import RecipeStatus
 from asp.task import Task
 from cpsat import DEFAULT_PARAMS, SolveParams
 from tmp.choose import rank_chosen
@@ -64,7 +65,7 @@ def rank(
     first = enumerate_recipes(
         task, design, rules, limit=1 if many and method != "enumerate" else ENUMERATE_LIMIT + 1
     )
-    if first.status != "ok":
+    if first.status is not RecipeStatus.OK:
         return Ranking(task.name, "enumerate", (), 0, 0, 0, None, "", reason=first.reason)
     few = not many and first.enumerated <= ENUMERATE_LIMIT and not first.truncated
     chosen = method or ("enumerate" if few else "choose")

@@ -51,10 +51,6 @@ class Scene:
         """Storage, each build spot, and the object area."""
         return ("storage", *(s.name for s in self.build_spots), "object")
 
-    def agents_of(self, kind: str) -> tuple[Agent, ...]:
-        """The agents of one kind, in file order."""
-        return tuple(a for a in self.agents if a.kind == kind)
-
 
 def _require(doc: dict[str, Any], key: str, path: str, where: str = "") -> Any:
     if key not in doc:

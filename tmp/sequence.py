@@ -236,12 +236,12 @@ def hint_for(
         kind, what = ids.choice_kind(choice.name)
         if choice.name in chosen:
             continue
-        if kind == "host":
+        if kind == ids.HOST:
             chosen[choice.name] = hosts[what]
-        elif kind == "parent":
+        elif kind == ids.PARENT:
             earlier = [n for n in neighbours[what] if rank[n] < rank[what]]
             chosen[choice.name] = min(earlier, key=rank.__getitem__) if earlier else ids.NO_PARENT
-        elif kind == "route":
+        elif kind == ids.ROUTE:
             chosen[choice.name] = ids.ROUTE_SPOT
     return replace(schedule, choices=tuple(sorted(chosen.items())))
 

@@ -37,7 +37,9 @@ def renaming(design: Design, sigma: Automorphism) -> Callable[[str], str]:
     for c in design.connections:
         image = point_of.get((brk[c.bracket], comp[c.component]))
         if image is not None:
-            words[f"{c.component}.{c.attach_point}"] = f"{comp[c.component]}.{image}"
+            words[ids.attach_point(c.component, c.attach_point)] = ids.attach_point(
+                comp[c.component], image
+            )
     return ids.renamed(words)
 
 

@@ -13,6 +13,7 @@ import pytest
 from asp.recipes import build_recipe, enumerate_recipes
 from cpsat import SolveParams, SolveStatus, solve, validate
 from tests.shipped import ROOT, SCENE, load
+from tmp import ids
 from tmp.bounds import human_idle_bound, robot_load_bound
 from tmp.by_order import schedule_by_order
 from tmp.mating import MATING_TOLERANCE_DEG, flat_units
@@ -141,8 +142,8 @@ def test_the_console_has_a_plan() -> None:
     s = plan.schedule
     assert not validate(plan.scheduled_in.model, s)
     assert 0 < s.lower_bound <= s.makespan
-    moved = [op.id for op in s.operations if op.id.startswith("move:")]
-    assert "move:P_top_mid" in moved and "move:P_top_left" not in moved
+    moved = [op.id for op in s.operations if op.kind == "move"]
+    assert ids.move_op("P_top_mid") in moved and ids.move_op("P_top_left") not in moved
     assert len(moved) == 27  # 28 elements (24 posts, 2 middle panels, 2 flats), one anchor
 
 

@@ -47,8 +47,12 @@ def _strings(tree: ast.AST):
 
 @pytest.mark.parametrize(
     "path",
-    sorted(p for p in (ROOT / "tmp").glob("*.py") if p.name != "ids.py"),
-    ids=lambda p: p.name,
+    sorted(
+        p
+        for p in (*(ROOT / "tmp").glob("*.py"), *(ROOT / "benchmarks").glob("*.py"))
+        if p.name != "ids.py"
+    ),
+    ids=lambda p: str(p.relative_to(ROOT)),
 )
 def test_no_other_module_spells_or_slices_an_id(path: Path):
     # Docstrings may show ids as examples; code may not build or take them apart.

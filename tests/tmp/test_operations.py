@@ -88,8 +88,8 @@ def _made_by_moves(om, order: list[str], anchor: str) -> int:
     placed = {anchor}
     total = 0
     for op in order:
-        if op.startswith("move:"):
-            e = op[len("move:") :]
+        if om.op(op).kind == "move":
+            e = om.op(op).element
             made = 0
             for a in om.assemblies:
                 ends = {om.unit(a.host), om.unit(a.other)}

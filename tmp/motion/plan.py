@@ -123,7 +123,7 @@ class _Failed(Exception):
     """One grasp does not work; the reason names the pose or segment."""
 
 
-class _Planner:
+class OperationPlanner:
     """Plans one request in one simulation; collects compute times."""
 
     def __init__(self, sim: Simulation, request: Request) -> None:
@@ -473,7 +473,7 @@ def plan_operation(sim: Simulation, request: Request) -> tuple[MotionResult, ...
     """
     with sim.saved():
         try:
-            return _Planner(sim, request).run()
+            return OperationPlanner(sim, request).run()
         finally:
             sim.release()
 

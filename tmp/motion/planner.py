@@ -4,8 +4,9 @@ Nothing here knows pybullet: the caller passes ``edge_free(qa, qb) -> bool``, wh
 says whether the straight joint segment from ``qa`` to ``qb`` is collision-free (the
 caller certifies it, usually by stepping the segment and checking each configuration;
 :func:`dense_edge_checker` builds one from a configuration check). A configuration is
-checked as ``edge_free(q, q)``. The checker is the expensive call (1-100 ms with
-pybullet), so the planners count its calls and never ask the same question twice.
+checked as ``edge_free(q, q)``. The checker is the expensive call (a
+pybullet clearance walk), so the planners count its calls and never ask the same
+question twice.
 
 :func:`plan_path` (in-house, numpy only):
 
@@ -143,7 +144,7 @@ def dense_edge_checker(config_free: Callable[[Config], bool], resolution: float 
     def edge_free(qa: Config, qb: Config) -> bool:
         a, b = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
         n = max(1, math.ceil(float(np.max(np.abs(b - a))) / resolution))
-        for k in _bisection_order(n):
+        for k in bisection_order(n):
             t = k / n  # a * (1 - t) + b * t is exactly a at 0 and exactly b at 1
             if not config_free(tuple(float(v) for v in a * (1.0 - t) + b * t)):
                 return False
@@ -152,7 +153,7 @@ def dense_edge_checker(config_free: Callable[[Config], bool], resolution: float 
     return edge_free
 
 
-def _bisection_order(n: int) -> Iterator[int]:
+def bisection_order(n: int) -> Iterator[int]:
     """0..n, the ends first, then the midpoints of ever finer halvings."""
     yield 0
     if n == 0:

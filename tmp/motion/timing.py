@@ -301,7 +301,7 @@ def trapezoid_time(
     return _trapezoid_profile(*_path_bounds(dq, limits))[0]
 
 
-def _cap_rates(
+def cap_rates(
     cap: SpeedCap, q: np.ndarray, dq: np.ndarray, step: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray]:
     """Where a cap applies and how fast its fastest point moves per unit ``s``.
@@ -354,7 +354,7 @@ def _cap_bound(
     frac = np.arange(subsamples) / subsamples
     fine = np.append((s[:-1, None] + np.diff(s)[:, None] * frac).ravel(), s[-1])
     step = float(np.max(np.diff(fine)))
-    inside, rate = _cap_rates(cap, qa + np.multiply.outer(fine, dq), dq, step)
+    inside, rate = cap_rates(cap, qa + np.multiply.outer(fine, dq), dq, step)
     ends = slice(subsamples, None, subsamples)  # each interval's last sample: the next start
     interval_in = inside[:-1].reshape(n, subsamples).any(axis=1) | inside[ends]
     interval_rate = np.maximum(rate[:-1].reshape(n, subsamples).max(axis=1), rate[ends])
@@ -367,7 +367,7 @@ def _cap_bound(
     return np.minimum(xmax, _UNBOUNDED), worst
 
 
-def _run_toppra(
+def run_toppra(
     qa: np.ndarray, dq: np.ndarray, limits: JointLimits, xmaxes: list[np.ndarray], s: np.ndarray
 ) -> tuple[np.ndarray | None, str]:
     """toppra's path velocities at the gridpoints ``s``, or None and why it failed."""
@@ -439,7 +439,7 @@ def time_segment(
     fallback = _timing(np.asarray(s_trap), np.asarray(sd_trap), "trapezoid")
     if length < SHORT_SEGMENT:
         return fallback
-    sd, why = _run_toppra(a, dq, limits, xmaxes, s)
+    sd, why = run_toppra(a, dq, limits, xmaxes, s)
     if sd is None:
         return replace(fallback, method=f"trapezoid ({why})")
     timing = _timing(s, sd, "toppra")
@@ -542,7 +542,7 @@ def check_segment(
     acceleration = float(np.max(np.abs(qdd) / np.asarray(limits.acceleration)))
     cap_ratios = []
     for cap in caps:
-        inside, rate = _cap_rates(cap, q, b - a)
+        inside, rate = cap_rates(cap, q, b - a)
         speeds = rate[inside] * sdot[inside]
         cap_ratios.append(float(speeds.max()) / cap.speed if speeds.size else 0.0)
     below = np.max(np.asarray(limits.lower) - q)
@@ -551,7 +551,7 @@ def check_segment(
     return TimingCheck(velocity, acceleration, tuple(cap_ratios), excess, int(t.size))
 
 
-def _scaled(limits: JointLimits, velocity: float, acceleration: float) -> JointLimits:
+def scaled_limits(limits: JointLimits, velocity: float, acceleration: float) -> JointLimits:
     """The limits with velocities and accelerations scaled by the given factors."""
     return replace(
         limits,
@@ -590,7 +590,7 @@ def timed_segment(
             replace(c, speed=c.speed * k) for c, k in zip(caps, cap_scale, strict=True)
         )
         timing = time_segment(
-            a, b, _scaled(limits, velocity, acceleration), scaled_caps, gridpoints
+            a, b, scaled_limits(limits, velocity, acceleration), scaled_caps, gridpoints
         )
         check = check_segment(a, b, timing, limits, caps, dt)
         first = first or check

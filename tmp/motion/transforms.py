@@ -27,11 +27,6 @@ def rows(m: Transform) -> Rows:
     return tuple(tuple(float(v) for v in row) for row in np.asarray(m))
 
 
-def identity() -> Transform:
-    """The identity transform."""
-    return np.eye(4)
-
-
 def translation(x: float, y: float, z: float) -> Transform:
     """A pure translation."""
     t = np.eye(4)

@@ -388,14 +388,14 @@ def test_a_grasp_failing_after_the_lift_leaves_nothing_held_for_the_next(world, 
     g = world.storage_grasps(BRACKET)[0]
     request = _storage_request(world, place, grasps=(g, g))
     held_at_start = []
-    original = plan_module._Planner.transit
+    original = plan_module.OperationPlanner.transit
 
     def spy(self, qa, qb, mode, what):
         if what == "neutral → pre-grasp":  # the first path of each grasp
             held_at_start.append(sorted(self.sim.held))
         return original(self, qa, qb, mode, what)
 
-    monkeypatch.setattr(plan_module._Planner, "transit", spy)
+    monkeypatch.setattr(plan_module.OperationPlanner, "transit", spy)
     (result,) = plan_operation(world.sim, request)
     assert not result.ok
     assert held_at_start == [[], []]

@@ -23,7 +23,7 @@ from hypothesis import strategies as st
 import tmp.motion.planner
 from tmp.motion.planner import (
     PlanResult,
-    _bisection_order,
+    bisection_order,
     dense_edge_checker,
     ompl_available,
     path_length,
@@ -298,7 +298,7 @@ def test_the_sampling_box_is_clipped_to_the_limits():
 
 @pytest.mark.parametrize("n", [*range(0, 20), 31, 64, 100])
 def test_the_bisection_order_visits_every_step_once_ends_first(n):
-    order = list(_bisection_order(n))
+    order = list(bisection_order(n))
     assert sorted(order) == list(range(n + 1))
     assert order[: min(2, n + 1)] == ([0, n] if n else [0])
     if n >= 2:

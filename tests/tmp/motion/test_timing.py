@@ -70,7 +70,7 @@ def test_point_rates_match_finite_differences() -> None:
     cap = tm.SpeedCap(1.0, (tm.tool_point(), (4, (0.0, 0.0, 0.0))))
     dq = QB - QA
     s = np.linspace(0.1, 0.9, 9)
-    _, rate = tm._cap_rates(cap, QA + np.outer(s, dq), dq)
+    _, rate = tm.cap_rates(cap, QA + np.outer(s, dq), dq)
     h = 1e-6
     points = []
     for frame, xyz in cap.points:
@@ -231,7 +231,7 @@ def test_retiming_scales_joint_limits(monkeypatch: pytest.MonkeyPatch) -> None:
     def too_fast(qa, qb, limits, caps=(), gridpoints=tm.GRIDPOINTS):
         calls.append(limits)
         scale = 1.3 if len(calls) == 1 else 1.0
-        return original(qa, qb, tm._scaled(limits, scale, scale), caps, gridpoints)
+        return original(qa, qb, tm.scaled_limits(limits, scale, scale), caps, gridpoints)
 
     monkeypatch.setattr(tm, "time_segment", too_fast)
     result = tm.timed_segment(QA, QB, UR5E_LIMITS)
@@ -239,7 +239,7 @@ def test_retiming_scales_joint_limits(monkeypatch: pytest.MonkeyPatch) -> None:
     assert result.check.ok and len(calls) == 2
 
     def always_too_fast(qa, qb, limits, caps=(), gridpoints=tm.GRIDPOINTS):
-        return original(qa, qb, tm._scaled(UR5E_LIMITS, 2.0, 2.0), caps, gridpoints)
+        return original(qa, qb, tm.scaled_limits(UR5E_LIMITS, 2.0, 2.0), caps, gridpoints)
 
     monkeypatch.setattr(tm, "time_segment", always_too_fast)
     with pytest.raises(tm.TimingError, match="re-timings"):
@@ -256,12 +256,12 @@ def test_positions_outside_the_limits_are_an_error() -> None:
 def test_toppra_failure_falls_back_and_bogus_results_raise(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setattr(tm, "_run_toppra", lambda *args: (None, "toppra failed: test"))
+    monkeypatch.setattr(tm, "run_toppra", lambda *args: (None, "toppra failed: test"))
     timing = tm.time_segment(QA, QB, UR5E_LIMITS)
     assert timing.method == "trapezoid (toppra failed: test)"
     assert timing.duration == pytest.approx(tm.trapezoid_time(QA, QB, UR5E_LIMITS))
     fast = np.concatenate(([0.0], np.full(99, 100.0), [0.0]))
-    monkeypatch.setattr(tm, "_run_toppra", lambda *args: (fast, ""))
+    monkeypatch.setattr(tm, "run_toppra", lambda *args: (fast, ""))
     with pytest.raises(tm.TimingError, match="closed-form bounds"):
         tm.time_segment(QA, QB, UR5E_LIMITS)
 
