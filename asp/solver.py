@@ -8,6 +8,7 @@ touches a clingo object.
 from __future__ import annotations
 
 import re
+import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from importlib import resources
@@ -265,7 +266,6 @@ class Program:
             # An external is false until released; only a free atom can be assumed.
             self._ctl.assign_external(sym, None)
         models: list[tuple[Atom, ...]] = []
-        core: list[int] = []
 
         def take(model: clingo.Model) -> None:
             if self.has_preferences and not model.optimality_proven:
@@ -280,8 +280,11 @@ class Program:
             if on_model is not None:
                 on_model(len(models))
 
-        result = self._ctl.solve(assumptions=lits, on_model=take, on_core=core.extend)
-        failed = self._failed(assumptions, core) if result.unsatisfiable else ()
+        with self._ctl.solve(assumptions=lits, on_model=take, async_=True) as handle:
+            _wait(handle, None)
+            result = handle.get()
+            # An asynchronous solve gives its core by the handle, not by on_core.
+            failed = self._failed(assumptions, handle.core()) if result.unsatisfiable else ()
         return SolveOutcome(
             tuple(models),
             bool(result.exhausted),
@@ -324,8 +327,7 @@ class Program:
             best[:] = [(atoms, tuple(model.cost))]
 
         with self._ctl.solve(assumptions=lits, on_model=take, async_=True) as handle:
-            if not handle.wait(timeout):
-                handle.cancel()
+            _wait(handle, timeout)
             result = handle.get()
             # An asynchronous solve gives its core by the handle, not by on_core.
             failed = self._failed(assumptions, handle.core()) if result.unsatisfiable else ()
@@ -366,3 +368,21 @@ def iter_atoms(model: tuple[Atom, ...], name: str) -> Iterator[tuple[Value, ...]
     for n, args in model:
         if n == name:
             yield args
+
+
+def _wait(handle: clingo.SolveHandle, timeout: float | None) -> None:
+    """Wait for an asynchronous solve in short steps, so that Ctrl-C (KeyboardInterrupt,
+    delivered only between bytecodes of the main thread) cancels it at once and
+    propagates; cancel it after ``timeout`` wall-clock seconds (None: no limit)."""
+    deadline = None if timeout is None else time.monotonic() + timeout
+    try:
+        while True:
+            step = 0.05 if deadline is None else min(0.05, deadline - time.monotonic())
+            if step <= 0:
+                handle.cancel()
+                return
+            if handle.wait(step):
+                return
+    except KeyboardInterrupt:
+        handle.cancel()
+        raise

@@ -46,6 +46,7 @@ import itertools
 import logging
 import math
 import os
+import threading
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
@@ -368,7 +369,7 @@ def _lexicographic(
         if index == 0 and export is not None and not builder.cp.export_to_file(os.fspath(export)):
             raise OSError(f"cannot write the CP-SAT model to {os.fspath(export)!r}")
         solver = _solver(budget, workers, seed, log, interleave=True)
-        status = _status(solver.solve(builder.cp))
+        status = _status(_interruptible(solver, builder.cp))
         budget.spend(solver)
         bound = _bound(builder, objective, solver.best_objective_bound)
         if isinstance(objective, Makespan) and bound is not None:
@@ -455,6 +456,7 @@ def _solver(
     """
     solver = cp_model.CpSolver()
     params = solver.parameters
+    params.catch_sigint_signal = False  # Ctrl-C stops the whole command (_interruptible)
     params.max_time_in_seconds = max(budget.wall_left, 0.0)
     params.num_workers = workers
     params.random_seed = seed
@@ -467,6 +469,38 @@ def _solver(
         params.log_to_stdout = False
         solver.log_callback = _LOG.debug
     return solver
+
+
+def _interruptible(solver: cp_model.CpSolver, cp: cp_model.CpModel) -> cp_model.CpSolverStatus:
+    """``solver.solve(cp)`` in a thread, so that Ctrl-C (KeyboardInterrupt, which Python
+    delivers only between bytecodes of the main thread) stops the search at once and
+    propagates, instead of waiting for the solve to end. The search has ended when this
+    returns or raises (the worker says so through an event, not ``Thread.join``, which
+    an interrupt can leave reporting a live thread)."""
+    out: list[cp_model.CpSolverStatus] = []
+    failed: list[BaseException] = []
+    done = threading.Event()
+
+    def work() -> None:
+        try:
+            out.append(solver.solve(cp))
+        except BaseException as exc:  # re-raised in the caller's thread
+            failed.append(exc)
+        finally:
+            done.set()
+
+    threading.Thread(target=work, name="cp-sat", daemon=True).start()
+    try:
+        while not done.wait(0.05):
+            pass
+    except KeyboardInterrupt:
+        solver.stop_search()
+        while not done.wait(0.05):
+            pass
+        raise
+    if failed:
+        raise failed[0]
+    return out[0]
 
 
 def _status(status: cp_model.CpSolverStatus) -> SolveStatus:
@@ -643,7 +677,7 @@ def _core(builder: Builder, budget: _Budget, seed: int, log: bool) -> tuple[Item
         # Interleaved search ignores assumptions (google/or-tools#4875); one plain
         # worker is sequential, hence deterministic, and honours them.
         solver = _solver(budget, 1, seed, log, interleave=False)
-        status = solver.solve(builder.cp)
+        status = _interruptible(solver, builder.cp)
         budget.spend(solver)
         if status != cp_model.INFEASIBLE:
             return None
