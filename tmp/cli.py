@@ -587,8 +587,8 @@ def _solve_params(args: argparse.Namespace) -> SolveParams:
 
 def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
     from tmp import graph as pg
-    from tmp.io import atomic_write, atomic_write_json
-    from tmp.outputs import plans_document, with_spots
+    from tmp.io import write_set
+    from tmp.outputs import PLANS_JSON, plans_document, with_spots
     from tmp.pipeline import NoDesign, gantt_bytes, load_design, load_scene_or_default
     from tmp.ranking import rank
 
@@ -626,23 +626,23 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         "objective": args.objective,
         "max_recipes": args.max_recipes,
     }
-    doc = plans_document(ranking, settings)
+    files: dict[str, bytes] = {}
     if args.out:
-        from pathlib import Path
-
-        out = Path(args.out)
         for plan in ranking.plans:
             title = f"{task.name} plan {plan.rank}: recipe {plan.recipe.id}, makespan {plan.makespan:.1f} s"
             charts = gantt_bytes(
                 with_spots(plan.scheduled_in, plan.schedule), ("png", "svg"), title
             )
             for fmt, data in charts.items():
-                atomic_write(out / f"plan_{plan.rank}.{fmt}", data)
+                files[f"plan_{plan.rank}.{fmt}"] = data
             anchor = dict(plan.schedule.choices)[ids.ANCHOR]
             graph = pg.planning_graph(plan.recipe_operations, anchor)
-            atomic_write(out / f"graph_{plan.rank}.png", pg.draw_png(graph))
-        atomic_write_json(out / "plans.json", doc)
-        progress.say(f"{task.name}: wrote {out / 'plans.json'} and {2 * len(ranking.plans)} charts")
+            files[f"graph_{plan.rank}.png"] = pg.draw_png(graph)
+    doc = plans_document(ranking, settings, sorted([*files, PLANS_JSON]) if args.out else [])
+    if args.out:
+        files[PLANS_JSON] = dumps_json(doc).encode("utf-8")
+        write_set(args.out, files, PLANS_JSON)
+        progress.say(f"{task.name}: wrote {len(files)} files to {args.out}, {PLANS_JSON} last")
     if args.json:
         print(dumps_json(doc), end="")
     else:

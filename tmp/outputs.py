@@ -6,6 +6,7 @@ seconds. The JSON Schema is ``docs/plans.schema.json``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -15,6 +16,8 @@ from tmp.operations import OperationsModel, assign_spots
 from tmp.ranked import Plan, Ranking, sequential_time
 
 SCHEMA_VERSION = 1
+PLANS_JSON = "plans.json"
+"""str: The manifest of a run's set of files in ``--out``, written last."""
 
 
 def waits_for(om: OperationsModel, schedule: Schedule) -> dict[str, list[str]]:
@@ -93,10 +96,14 @@ def plan_document(plan: Plan) -> dict[str, Any]:
     }
 
 
-def plans_document(ranking: Ranking, settings: dict[str, Any]) -> dict[str, Any]:
-    """The whole ``plans.json``: best plans first."""
+def plans_document(
+    ranking: Ranking, settings: dict[str, Any], files: Sequence[str] = ()
+) -> dict[str, Any]:
+    """The whole ``plans.json``: best plans first; ``files``, the run's set of files
+    (names in ``--out``, itself included; none without ``--out``)."""
     return {
         "schema_version": SCHEMA_VERSION,
+        "files": list(files),
         "task": ranking.task,
         "method": ranking.method,
         "recipes": ranking.recipes,
