@@ -16,6 +16,10 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
+# A child started from a background job inherits SIGINT ignored, and Python then keeps
+# ignoring it; a terminal's Ctrl-C reaches a process with the default handler.
+DEFAULT_HANDLER = "import signal; signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+
 CPSAT = """
 import random, sys
 from cpsat import SolveParams, solve
@@ -55,7 +59,10 @@ sys.exit(0)
 @pytest.mark.parametrize("code", [CPSAT, CLINGO], ids=["cp-sat", "clingo"])
 def test_ctrl_c_stops_the_search_within_two_seconds(code: str) -> None:
     with subprocess.Popen(
-        [sys.executable, "-c", code], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE
+        [sys.executable, "-c", DEFAULT_HANDLER + code],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
     ) as child:
         assert child.stdout is not None
         assert child.stdout.readline().strip() == b"searching"
