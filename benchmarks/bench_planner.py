@@ -152,14 +152,20 @@ class Problem:
     verify: Callable[[tuple[float, ...], tuple[float, ...]], bool] | None = None
 
 
+def _far_ends(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """A start and a goal in [-2, 2]^DIM, 2.5 to 5 apart (drawn until they are)."""
+    while True:
+        start, goal = rng.uniform(-2.0, 2.0, DIM), rng.uniform(-2.0, 2.0, DIM)
+        if 2.5 <= np.linalg.norm(goal - start) <= 5.0:
+            return start, goal
+
+
 def synthetic_problems(count: int) -> list[Problem]:
     """``count`` blocked, solvable-looking problems, the same ones on every run."""
     out: list[Problem] = []
     rng = np.random.default_rng(20240611)
     while len(out) < count:
-        start, goal = rng.uniform(-2.0, 2.0, DIM), rng.uniform(-2.0, 2.0, DIM)
-        if not 2.5 <= np.linalg.norm(goal - start) <= 5.0:
-            continue
+        start, goal = _far_ends(rng)
         mid = (start + goal) / 2
         centres, radii, lows, highs = [], [], [], []
         if rng.random() < 0.5:
@@ -213,9 +219,7 @@ def narrow_problems(count: int) -> list[Problem]:
     out: list[Problem] = []
     rng = np.random.default_rng(20240612)
     while len(out) < count:
-        start, goal = rng.uniform(-2.0, 2.0, DIM), rng.uniform(-2.0, 2.0, DIM)
-        if not 2.5 <= np.linalg.norm(goal - start) <= 5.0:
-            continue
+        start, goal = _far_ends(rng)
         mid = (start + goal) / 2
         axis = int(np.argmax(np.abs(goal - start)))
         half = rng.uniform(*HOLE)

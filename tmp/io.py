@@ -35,12 +35,8 @@ def atomic_write(path: str | os.PathLike[str], data: bytes | str) -> Path:
     _check_target(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     payload = data.encode("utf-8") if isinstance(data, str) else data
-    fd, tmp_name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".part")
+    tmp_name = _staged(target, payload)
     try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(payload)
-            handle.flush()
-            os.fsync(handle.fileno())
         os.replace(tmp_name, target)
     except BaseException:
         # KeyboardInterrupt included: the target keeps its old content.
