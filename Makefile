@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(VENV)/bin/coassembly check tasks/table.yaml tasks/shelf.yaml tasks/chair.yaml tasks/console.yaml
 	$(VENV)/bin/coassembly recipes tasks/table.yaml --distinct
-	$(VENV)/bin/coassembly solve tasks/table.yaml --time-limit 30 --out out/table
+	$(VENV)/bin/coassembly solve tasks/table.yaml --out out/table
 
 test: $(STAMP)
 	$(PY) -m pytest -q -m "not slow"

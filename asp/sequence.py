@@ -78,7 +78,7 @@ def find_order(
     candidates: dict[str, tuple[str, ...]] | None = None,
     anchors: Sequence[str] | None = None,
     cuts: Sequence[Sequence[tuple[str, str]]] = (),
-    timeout: float = 10.0,
+    timeout: float | None = None,
     units: Mapping[str, str] | None = None,
     conflicts: int | None = None,
 ) -> Order:
@@ -87,17 +87,18 @@ def find_order(
     ``candidates`` narrows each bracket's hosts (default: every component it joins),
     ``anchors`` the anchor, and each cut is a set of (bracket, host) that may not all
     hold. ``units`` maps each component of a flat to the flat (the element it is placed
-    with); the mating rules, the anchors and the order are over elements. ``timeout``
-    is wall-clock seconds for the search and, when there is no order, for shrinking
-    the explanation; ``conflicts`` also bounds the search, by clingo's conflicts, so
-    that an order found before it is proven the cheapest is the same on every run.
+    with); the mating rules, the anchors and the order are over elements. ``conflicts``
+    bounds the search, and each step of shrinking the explanation when there is no
+    order, by clingo's conflicts, so that the result is the same on every run (None:
+    no bound). ``timeout`` is a wall-clock cap on all of it (None: none); a search it
+    cuts is not reproducible.
 
     Raises
     ------
     RuleFileError
         When a rule file is missing, does not parse, or uses undefined predicates.
     """
-    clock = time.perf_counter()
+    clock = time.monotonic()
     unit = dict(units or {})
     components = [n for n, _k, _c in design.components]
     names = list(dict.fromkeys(unit.get(n, n) for n in components))
@@ -141,12 +142,14 @@ def find_order(
     core = [a for a in out.core if a[0] == "_mating"]
     minimal = True
     for atom in list(core):
-        left = timeout - (time.perf_counter() - clock)
-        if left <= 0:
+        left = None if timeout is None else timeout - (time.monotonic() - clock)
+        if left is not None and left <= 0:
             minimal = False
             break
         trial = [a for a in core if a != atom]
-        found = prog.optimize([*base, *trial], timeout=left, first=True).satisfiable
+        found = prog.optimize(
+            [*base, *trial], timeout=left, first=True, conflicts=conflicts
+        ).satisfiable
         if found is False:
             core = trial
         elif found is None:

@@ -1,10 +1,10 @@
 """The console (issue 7): the 60 s solve against 100 random recipes scheduled on their own.
 
-Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--time-limit 60]
+Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--effort 60]
        [--recipes 100] [--per-recipe 30] [--jobs 1] [--seed 0] [--no-layout]
 
-1. ``tmp.ranking.rank(task, design, scene, SolveParams(time_limit=60), top=1)``, the library call behind
-   ``coassembly solve TASK --top 1 --time-limit 60`` (one worker, deterministic), timed
+1. ``tmp.ranking.rank(task, design, scene, SolveParams(effort=60), top=1)``, the library call behind
+   ``coassembly solve TASK --top 1 --effort 60`` (one worker, deterministic), timed
    on the wall clock. With a plan: its makespan, its proven bound and the gap, and the
    plan's own agent loads and longest precedence chain, each checked against the
    bound, and the idle gaps of its busiest agent. Without one: the reason.
@@ -14,7 +14,7 @@ Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--time-lim
    that recipe, greedy and CP-SAT in it, then the recipe's model with the anchor
    free, hinted) in ``--per-recipe`` seconds on one worker, ``--jobs`` recipes at a
    time (one process each). Reports the best, median and worst makespan.
-   ``--time-limit 0`` skips part 1.
+   ``--effort 0`` skips part 1.
 3. ``--uniform`` uniformly random recipes (each bracket on a component it joins, as
    ``--sample`` draws them): how many have a placement order (clingo), and the best
    makespan of those that do, each scheduled as in 2.
@@ -51,9 +51,10 @@ from tmp.scene import load_scene
 from tmp.sequence import mating_of, plan_order
 
 ROOT = Path(__file__).resolve().parent.parent
-ORDER_CHECK = 5.0
-"""Seconds for clingo's order check of one random recipe: it proves there is none in
-about a second; with an order, it stops at the first good one it has by then."""
+ORDER_CHECK = 100_000
+"""clingo's conflicts for the order check of one random recipe (about 5 s of clingo on
+the console): it proves there is none in about a second; with an order, it stops at
+the best one it has by then."""
 
 
 def plan_figures(plan) -> tuple[dict[str, float], float]:
@@ -70,12 +71,12 @@ def plan_figures(plan) -> tuple[dict[str, float], float]:
     return loads, max(finish.values(), default=0.0)
 
 
-def solve_60(task, design, scene, time_limit: float) -> None:
+def solve_60(task, design, scene, effort: float) -> None:
     t0 = time.perf_counter()
-    ranking = rank(task, design, scene, SolveParams(time_limit=time_limit), top=1)
+    ranking = rank(task, design, scene, SolveParams(effort=effort), top=1)
     wall = time.perf_counter() - t0
     base = build_operations(task, design, scene)
-    print(f"{task.name}: rank(top=1, time_limit={time_limit:g}): {wall:.1f} s wall", flush=True)
+    print(f"{task.name}: rank(top=1, effort={effort:g}): {wall:.1f} s wall", flush=True)
     print(
         f"  human-side bound over all recipes (tmp.bounds.human_idle_bound): "
         f"{human_idle_bound(base):.1f} s",
@@ -135,7 +136,7 @@ def _schedule_hosts(hosts: tuple, per_recipe: float, seed: int) -> tuple:
     makespan, bound), the schedule checked by the validator."""
     task, design, scene = _WORKER["task"], _WORKER["design"], _WORKER["scene"]
     recipe = build_recipe(design, dict(hosts))
-    params = SolveParams(time_limit=per_recipe, seed=seed)
+    params = SolveParams(effort=per_recipe, seed=seed)
     result = schedule_by_order(task, design, scene, recipe, params)
     if result is None:
         return recipe.id, "no order for the recipe alone", None, None
@@ -179,7 +180,7 @@ def random_recipes(args, task, design, scene) -> None:
             candidates=dict(base.candidates),
             anchors=anchors,
             cuts=[c.hosts for c in base.cuts],
-            timeout=ORDER_CHECK,
+            conflicts=ORDER_CHECK,
             units=dict(base.units),
         )
         if not order.status.has_order or order.hosts in seen:
@@ -233,11 +234,11 @@ def uniform_recipes(task, design, scene, n: int, per_recipe: float, seed: int) -
         }
         recipe = build_recipe(design, hosts)
         own = build_operations(task, design, scene, recipe)
-        order = plan_order(task, design, own, timeout=ORDER_CHECK)
+        order = plan_order(task, design, own, conflicts=ORDER_CHECK)
         counts[f"placement order {order.status}"] += 1
         if order.status is OrderStatus.NONE:
             continue
-        params = SolveParams(time_limit=per_recipe, seed=seed)
+        params = SolveParams(effort=per_recipe, seed=seed)
         result = schedule_by_order(task, design, scene, recipe, params)
         if result is not None and result[1].status.has_solution:
             assert not validate(result[0].model, result[1])
@@ -254,7 +255,7 @@ def uniform_recipes(task, design, scene, n: int, per_recipe: float, seed: int) -
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--task", default="console")
-    ap.add_argument("--time-limit", type=float, default=60.0)
+    ap.add_argument("--effort", type=float, default=60.0)
     ap.add_argument("--recipes", type=int, default=100)
     ap.add_argument("--per-recipe", type=float, default=30.0)
     ap.add_argument(
@@ -270,8 +271,8 @@ def main() -> None:
     if args.no_layout:
         task = replace(task, layout=None)
     scene = load_scene()
-    if args.time_limit > 0:
-        solve_60(task, design, scene, args.time_limit)
+    if args.effort > 0:
+        solve_60(task, design, scene, args.effort)
     if args.uniform:
         uniform_recipes(task, design, scene, args.uniform, args.per_recipe, args.seed)
     if args.recipes:

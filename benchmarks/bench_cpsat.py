@@ -1,6 +1,6 @@
 """Time the CP-SAT scheduler on classic job shops with proven optima (issue: scheduling).
 
-Usage: .venv/bin/python benchmarks/bench_cpsat.py [--time-limit S] [--workers N] [--repeat N]
+Usage: .venv/bin/python benchmarks/bench_cpsat.py [--effort S] [--workers N] [--repeat N]
 Prints one line per instance: the known optimum, the status, makespan and lower bound
 found, and the best of N wall-clock times with the deterministic time spent. Compare
 with ../shared/reference/anchors.md §0.1 (ft06 in 0.009 s, la01 in 0.031 s on 2 cores).
@@ -17,13 +17,13 @@ from cpsat.jobshop import FT06_OPTIMUM, LA01_OPTIMUM, ft06, la01
 INSTANCES = {"ft06": (ft06, FT06_OPTIMUM), "la01": (la01, LA01_OPTIMUM)}
 
 
-def bench(name: str, time_limit: float, workers: int, repeat: int) -> None:
+def bench(name: str, effort: float, workers: int, repeat: int) -> None:
     build, optimum = INSTANCES[name]
     model = build()
     best = float("inf")
     for _ in range(repeat):
         t0 = time.perf_counter()
-        schedule = solve(model, SolveParams(time_limit=time_limit, workers=workers))
+        schedule = solve(model, SolveParams(effort=effort, workers=workers))
         best = min(best, time.perf_counter() - t0)
     print(
         f"{name:6s} optimum {optimum:5d}  {schedule.status!s:10s} makespan {schedule.makespan:7g}"
@@ -34,12 +34,12 @@ def bench(name: str, time_limit: float, workers: int, repeat: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--time-limit", type=float, default=10.0)
+    parser.add_argument("--effort", type=float, default=10.0)
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     for name in INSTANCES:
-        bench(name, args.time_limit, args.workers, args.repeat)
+        bench(name, args.effort, args.workers, args.repeat)
 
 
 if __name__ == "__main__":

@@ -53,7 +53,7 @@ def default_recipe(task, design, scene):
     result = enumerate_recipes(task, design, limit=50)
     for recipe in result.recipes:
         om = build_operations(task, design, scene, recipe)
-        outcome = solve(om.model, SolveParams(time_limit=5.0))
+        outcome = solve(om.model, SolveParams(effort=5.0))
         if outcome.status in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE):
             return recipe, om
     raise SystemExit(f"bench_motion.py: {task.path}: no recipe of the first 50 could be scheduled")

@@ -43,7 +43,7 @@ def main() -> None:
     task, design = load_design(ROOT / "tasks" / f"{args.task}.yaml")
     scene = load_scene()
     base = build_operations(task, design, scene)
-    order = plan_order(task, design, base, timeout=6.0, conflicts=order_conflicts(60.0))
+    order = plan_order(task, design, base, conflicts=order_conflicts(60.0))
     if not order.status.has_order:
         print(f"{task.name}: no placement order ({order.status})")
         return
@@ -69,11 +69,11 @@ def main() -> None:
         print(f"{head}: polish {tries} trials: {polished.makespan}; wall {wall:.1f} s", flush=True)
     for limit in (float(x) for x in args.cpsat.split(",")):
         t0 = time.perf_counter()
-        s = solve(ordered.model, SolveParams(time_limit=limit), hint=start, explain=False)
+        s = solve(ordered.model, SolveParams(effort=limit), hint=start, explain=False)
         wall = time.perf_counter() - t0
         assert not s.status.has_solution or not validate(ordered.model, s)
         print(
-            f"{head}: CP-SAT time_limit {limit:g}: {s.status} {s.makespan}; wall {wall:.1f} s",
+            f"{head}: CP-SAT effort {limit:g}: {s.status} {s.makespan}; wall {wall:.1f} s",
             flush=True,
         )
     for count in (int(x) for x in args.windows.split(",")):

@@ -1,6 +1,6 @@
 """Ranking figures for BENCHMARKS.md (the best-plans issue): the best 3 strategies.
 
-Usage: .venv/bin/python benchmarks/bench_ranking.py [--time-limit S] [--workers N]
+Usage: .venv/bin/python benchmarks/bench_ranking.py [--effort S] [--workers N]
        [--nondeterministic] [--objects table,shelf,chair] [--top K] [--max-recipes N]
 
 For each object, ``tmp.ranking.rank`` (what ``coassembly solve`` runs): the best-first
@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--time-limit", type=float, default=30.0)
+    ap.add_argument("--effort", type=float, default=30.0)
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--nondeterministic", action="store_true")
     ap.add_argument("--objects", default="table,shelf,chair")
@@ -42,7 +42,7 @@ def main() -> None:
             design,
             scene,
             SolveParams(
-                time_limit=args.time_limit,
+                effort=args.effort,
                 workers=args.workers,
                 deterministic=not args.nondeterministic,
             ),

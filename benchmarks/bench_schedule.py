@@ -1,7 +1,7 @@
 """Scheduling figures for BENCHMARKS.md (the scheduler issue).
 
-Usage: .venv/bin/python benchmarks/bench_schedule.py [--time-limit S] [--skip-table]
-       [--workers N] [--nondeterministic] [--console-time-limit S]
+Usage: .venv/bin/python benchmarks/bench_schedule.py [--effort S] [--skip-table]
+       [--workers N] [--nondeterministic] [--console-effort S]
        [--console-workers N] [--objects table,shelf,chair,console]
 
 1. Every table recipe scheduled on its own, default settings (deterministic, one
@@ -9,7 +9,7 @@ Usage: .venv/bin/python benchmarks/bench_schedule.py [--time-limit S] [--skip-ta
 2. The shelf recipe with every T on the top panel and every S90 on the lower panel.
 3. One recipe per object: the concurrent makespan against the sequential lead time
    (the sum of all durations, the seed's measure); the console's recipe scheduled by
-   ``tmp.by_order.schedule_by_order`` in ``--console-time-limit`` seconds (default
+   ``tmp.by_order.schedule_by_order`` in ``--console-effort`` seconds (default
    CONSOLE_TIME_LIMIT), with ``--console-workers`` (default 1).
 
 ``--objects`` limits parts 2 (the shelf) and 3 to the objects listed.
@@ -37,10 +37,10 @@ ROOT = Path(__file__).resolve().parent.parent
 CONSOLE_TIME_LIMIT = 60.0
 
 
-def run(name, recipe, time_limit, workers=1, deterministic=True):
+def run(name, recipe, effort, workers=1, deterministic=True):
     task, design = load_design(ROOT / "tasks" / f"{name}.yaml")
     t0 = time.perf_counter()
-    params = SolveParams(time_limit=time_limit, workers=workers, deterministic=deterministic)
+    params = SolveParams(effort=effort, workers=workers, deterministic=deterministic)
     res = schedule_recipe(task, design, recipe, load_scene(), params)
     wall = time.perf_counter() - t0
     assert not res.violations, res.violations
@@ -58,7 +58,7 @@ def panel_hosted(design):
     return build_recipe(design, hosts)
 
 
-def shelf_recipe(time_limit: float, opts: dict) -> None:
+def shelf_recipe(effort: float, opts: dict) -> None:
     """Part 2: the shelf recipe with every T on the top panel, every S90 on the lower."""
     shelf, sdesign = load_design(ROOT / "tasks" / "shelf.yaml")
     hosts = {}
@@ -66,7 +66,7 @@ def shelf_recipe(time_limit: float, opts: dict) -> None:
         joined = {c.component for c in sdesign.joined(b)}
         hosts[b] = "P_top" if t == "T" else "P_low" if t == "S90" else next(iter(joined))
     recipe = build_recipe(sdesign, hosts)
-    res, wall = run("shelf", recipe, time_limit, **opts)
+    res, wall = run("shelf", recipe, effort, **opts)
     s = res.schedule
     print(
         f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan} bound {s.lower_bound:.1f} wall {wall:.1f} s",
@@ -76,12 +76,12 @@ def shelf_recipe(time_limit: float, opts: dict) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--time-limit", type=float, default=10.0)
+    ap.add_argument("--effort", type=float, default=10.0)
     ap.add_argument("--skip-table", action="store_true")
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--nondeterministic", action="store_true", help="CP-SAT's parallel portfolio")
     ap.add_argument(
-        "--console-time-limit",
+        "--console-effort",
         type=float,
         default=CONSOLE_TIME_LIMIT,
         help="seconds for the console's recipe, in all (schedule_by_order)",
@@ -97,7 +97,7 @@ def main() -> None:
     if not args.skip_table:
         total, proven = 0.0, 0
         for r in enumerate_recipes(table, tdesign, limit=0).recipes:
-            res, wall = run("table", r, args.time_limit, **opts)
+            res, wall = run("table", r, args.effort, **opts)
             s = res.schedule
             total += wall
             proven += str(s.status) == "optimal"
@@ -107,7 +107,7 @@ def main() -> None:
             )
         print(f"table: 16 recipes, {proven} proven optimal, total wall {total:.1f} s", flush=True)
     if "shelf" in objects:
-        shelf_recipe(args.time_limit, opts)
+        shelf_recipe(args.effort, opts)
     for name in objects:
         task, design = load_design(ROOT / "tasks" / f"{name}.yaml")
         r = (
@@ -127,9 +127,9 @@ def main() -> None:
         if name == "console":
             # Too large for the search over its 27 anchors: scheduled from clingo's
             # order as the choose method does (tmp.by_order.schedule_by_order),
-            # --console-time-limit seconds in all, with --console-workers.
+            # --console-effort seconds in all, with --console-workers.
             t0 = time.perf_counter()
-            params = SolveParams(time_limit=args.console_time_limit, workers=args.console_workers)
+            params = SolveParams(effort=args.console_effort, workers=args.console_workers)
             result = schedule_by_order(task, design, load_scene(), r, params)
             wall = time.perf_counter() - t0
             assert result is not None
@@ -143,7 +143,7 @@ def main() -> None:
             )
             print(f"{name}: {idle_line(s, 'operator')}", flush=True)
             continue
-        res, wall = run(name, r, args.time_limit, **opts)
+        res, wall = run(name, r, args.effort, **opts)
         s = res.schedule
         if s.makespan is None:
             print(

@@ -1,6 +1,6 @@
 """What the worker count does to one hard model (docs/scheduler.md, BENCHMARKS.md).
 
-Usage: .venv/bin/python benchmarks/bench_workers.py [--time-limit S] [--workers 1,2,4,8]
+Usage: .venv/bin/python benchmarks/bench_workers.py [--effort S] [--workers 1,2,4,8]
 
 The shelf recipe with every T on the top panel and every S90 on the lower panel,
 anchored on an upper dowel (its lowest bound), solved by CP-SAT once per worker count,
@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--time-limit", type=float, default=150.0)
+    ap.add_argument("--effort", type=float, default=150.0)
     ap.add_argument("--workers", default="1,2,4,8")
     args = ap.parse_args()
     task, design = load_design(ROOT / "tasks" / "shelf.yaml")
@@ -37,16 +37,14 @@ def main() -> None:
         hosts[b] = "P_top" if t == "T" else "P_low" if t == "S90" else joined[0]
     recipe = build_recipe(design, hosts)
     om = with_bound(build_operations(task, design, load_scene(), recipe, anchors=("D_up_1",)))
-    budget = DETERMINISTIC_UNITS_PER_SECOND * args.time_limit
+    budget = DETERMINISTIC_UNITS_PER_SECOND * args.effort
     for w in (int(x) for x in args.workers.split(",")):
         t0 = time.perf_counter()
-        s = solve(
-            om.model, SolveParams(time_limit=args.time_limit, workers=w, seed=0), explain=False
-        )
+        s = solve(om.model, SolveParams(effort=args.effort, workers=w, seed=0), explain=False)
         wall = time.perf_counter() - t0
         assert not s.status.has_solution or not validate(om.model, s)
         print(
-            f"shelf {recipe.id}, anchor D_up_1, time_limit {args.time_limit:g}: workers {w}: "
+            f"shelf {recipe.id}, anchor D_up_1, effort {args.effort:g}: workers {w}: "
             f"{s.status} makespan {s.makespan} bound {s.lower_bound} deterministic "
             f"{s.deterministic_time:.2f} of {budget:.2f} units; wall {wall:.1f} s",
             flush=True,

@@ -32,11 +32,14 @@ from cpsat.model import SchedulingModel as SchedulingModel
 from cpsat.model import Span as Span
 from cpsat.model import StartOrder as StartOrder
 from cpsat.model import SumOfEnds as SumOfEnds
+from cpsat.params import DEFAULT_EFFORT as DEFAULT_EFFORT
 from cpsat.params import DEFAULT_PARAMS as DEFAULT_PARAMS
 from cpsat.params import DEFAULT_SEED as DEFAULT_SEED
-from cpsat.params import DEFAULT_TIME_LIMIT as DEFAULT_TIME_LIMIT
 from cpsat.params import DEFAULT_WORKERS as DEFAULT_WORKERS
 from cpsat.params import SolveParams as SolveParams
+from cpsat.params import cut as cut
+from cpsat.params import deadline_in as deadline_in
+from cpsat.params import seconds_left as seconds_left
 from cpsat.schedule import ObjectiveResult as ObjectiveResult
 from cpsat.schedule import Schedule as Schedule
 from cpsat.schedule import ScheduledOperation as ScheduledOperation

@@ -21,11 +21,11 @@ from __future__ import annotations
 import heapq
 import math
 import random
-import time
 from collections import defaultdict
 from collections.abc import Callable, Mapping, Sequence
 
 from cpsat.model import Guard, SchedulingModel
+from cpsat.params import cut
 from cpsat.schedule import ObjectiveResult, Schedule, ScheduledOperation, ScheduledSpan, SolveStatus
 from cpsat.time import to_seconds, to_ticks
 
@@ -70,7 +70,7 @@ def improve_priorities(
     start: Schedule,
     tries: int,
     seed: int,
-    deadline: float = math.inf,
+    deadline: float | None = None,
 ) -> Schedule:
     """A schedule no longer than ``start`` (one of this model with these choices and
     orders), by local search over the scheme's priorities.
@@ -92,8 +92,9 @@ def improve_priorities(
     operations' start times in ``start`` (ties by end), from which the scheme usually
     rebuilds ``start``; the result is ``start`` unless a shorter schedule is found.
 
-    ``tries`` trial schedules with ``random.Random(seed)``, fewer once
-    ``time.perf_counter()`` passes ``deadline``: reproducible unless the clock stops it.
+    ``tries`` trial schedules with ``random.Random(seed)``, fewer when ``deadline``
+    (the wall-clock cap, :attr:`cpsat.SolveParams.deadline`) comes first:
+    reproducible unless it cuts.
     """
     shape = _Greedy(model, dict(choices), dict(orders))
     leader = {f: op for op, followers in shape.follow.items() for f, _lo, _hi in followers}
@@ -106,7 +107,7 @@ def improve_priorities(
         return best
     rng = random.Random(seed)
     for _ in range(tries):
-        if time.perf_counter() > deadline:
+        if cut(deadline):
             break
         trial = dict(keys)
         gaps = _gaps(current)
@@ -446,5 +447,5 @@ class _Greedy:
             conflict=(),
             seed=0,
             workers=0,
-            time_limit=0.0,
+            effort=0.0,
         )

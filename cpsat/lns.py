@@ -27,12 +27,11 @@ order fixed: a small search).
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, replace
 
 from cpsat.greedy import busiest_agent, busiest_ops, gap_ends
 from cpsat.model import SchedulingModel
-from cpsat.params import DEFAULT_PARAMS, SolveParams
+from cpsat.params import DEFAULT_PARAMS, SolveParams, cut
 from cpsat.schedule import Schedule, SolveStatus
 from cpsat.solve import DETERMINISTIC_UNITS_PER_SECOND, reschedule_window, retime
 
@@ -85,7 +84,6 @@ def improve_windows(
     params: SolveParams | None = None,
     *,
     windows: int | None = None,
-    deadline: float = math.inf,
 ) -> WindowSearch:
     """Shorten ``schedule`` (of ``model``) by re-solving time windows (module docstring).
 
@@ -95,13 +93,12 @@ def improve_windows(
     about OPS_PER_WINDOW operations, and widen them by GROWTH after a sweep without
     gain, until a window spans the whole schedule. The search stops there, when the
     makespan meets the model's bound (status OPTIMAL) or the busiest agent never idles,
-    when the solves have used ``params.time_limit`` seconds in all (the effort:
+    when the solves have used ``params.effort`` seconds in all (the effort:
     deterministic time, as in :func:`cpsat.solve`, and SOLVE_SECONDS_PER_OP per
-    operation for each), after ``windows`` solves, or at ``deadline`` on
-    :func:`time.perf_counter` or after ``params.wall_limit`` seconds of the call
-    (backstops on the clock; a run they stop is not reproducible). None: no such
-    limit; without ``params``, no effort limit either, and each solve has the defaults
-    of :class:`cpsat.SolveParams`. Each solve takes ``params``' workers, seed and mode
+    operation for each), after ``windows`` solves (None: no such limit), or at
+    ``params.deadline`` (the wall-clock cap; a run it stops is not reproducible).
+    Without ``params``, no effort limit either, and each solve has the defaults of
+    :class:`cpsat.SolveParams`. Each solve takes ``params``' workers, seed and mode
     (deterministic by default, so the search is reproducible), with an effort of
     SECONDS_PER_OP per operation the window holds on average, or what is left of the
     search's.
@@ -114,10 +111,8 @@ def improve_windows(
     """
     best = schedule
     solved = improved = 0
-    left = math.inf if params is None else params.time_limit
-    each = DEFAULT_PARAMS if params is None else params  # the workers, seed and mode of a solve
-    if each.wall_limit is not None:
-        deadline = min(deadline, time.perf_counter() + each.wall_limit)
+    left = math.inf if params is None else params.effort
+    each = DEFAULT_PARAMS if params is None else params  # workers, seed, mode, deadline
     if not best.status.has_solution or not best.makespan or not best.operations:
         return WindowSearch(best, 0, 0, 0.0)
     width = best.makespan * min(1.0, OPS_PER_WINDOW / len(best.operations))
@@ -129,8 +124,7 @@ def improve_windows(
             gaps = idle_gaps(best)
             if k >= len(gaps):
                 break
-            out, wall = _next_solve(deadline, left, windows, solved)
-            if out:
+            if _stop(each, left, windows, solved):
                 return WindowSearch(best, solved, improved, width)
             end = gaps[k][0] + width / 2
             size = width / (best.makespan or 1.0) * len(best.operations)
@@ -140,7 +134,7 @@ def improve_windows(
                 best,
                 end - width,
                 end,
-                replace(each, time_limit=effort, wall_limit=wall),
+                replace(each, effort=effort),
             )
             solved += 1
             left -= _cost(model, new)
@@ -156,8 +150,7 @@ def improve_windows(
             agent = busiest_agent(best)
             assert agent is not None  # the schedule has idle gaps, so operations
             for end, kind, count in _deferrals(model, best, agent):
-                out, wall = _next_solve(deadline, left, windows, solved)
-                if out:
+                if _stop(each, left, windows, solved):
                     return WindowSearch(best, solved, improved, width)
                 order = deferred(model, best, agent, kind, end, count)
                 if order is None:
@@ -166,7 +159,7 @@ def improve_windows(
                     model,
                     best,
                     {agent: order},
-                    replace(each, time_limit=min(RETIME_SECONDS, left), wall_limit=wall),
+                    replace(each, effort=min(RETIME_SECONDS, left)),
                     shorter=True,
                 )
                 solved += 1
@@ -182,15 +175,14 @@ def improve_windows(
             width = min(best.makespan or 0.0, width * GROWTH)
 
 
-def _next_solve(
-    deadline: float, left: float, windows: int | None, solved: int
-) -> tuple[bool, float | None]:
-    """Whether the search stops before another solve (the deadline passed, less than
-    MIN_WINDOW_SECONDS of the budget left, or ``windows`` solves done), and the
-    wall-clock cap of that solve (None when there is no deadline)."""
-    wall = deadline - time.perf_counter()
-    out = wall <= 0 or left < MIN_WINDOW_SECONDS or (windows is not None and solved >= windows)
-    return out, (wall if math.isfinite(wall) else None)
+def _stop(params: SolveParams, left: float, windows: int | None, solved: int) -> bool:
+    """Whether the search stops before another solve: the deadline has come, less than
+    MIN_WINDOW_SECONDS of the effort is left, or ``windows`` solves are done."""
+    return (
+        cut(params.deadline)
+        or left < MIN_WINDOW_SECONDS
+        or (windows is not None and solved >= windows)
+    )
 
 
 def _cost(model: SchedulingModel, s: Schedule) -> float:

@@ -1,19 +1,25 @@
-"""The settings of a solve: the effort, the workers, the seed, the mode and a wall-clock cap.
+"""The settings of a solve: the effort, the workers, the seed, the mode and the deadline.
 
 One frozen :class:`SolveParams` travels with every call that solves
 (:func:`cpsat.solve`, :func:`cpsat.reschedule_window`, :func:`cpsat.retime`,
-:func:`cpsat.improve_windows`), checked once when it is made. What the effort means
+:func:`cpsat.improve_windows`, the greedy searches), checked once when it is made.
+
+The rule for budgets: the effort decides every result, in units that do not depend on
+the machine or its load (CP-SAT's deterministic time, counts of trial schedules); the
+deadline, a moment on :func:`time.monotonic` (:func:`deadline_in`), only cuts. A call
+the deadline does not reach gives the same result as without it. What the effort means
 in each mode is in the module documentation of :mod:`cpsat.solve`.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 from cpsat.errors import ParameterError
 
-DEFAULT_TIME_LIMIT = 10.0
+DEFAULT_EFFORT = 10.0
 """float: Default effort of a solve, in seconds."""
 
 DEFAULT_WORKERS = 1
@@ -30,17 +36,16 @@ class SolveParams:
     Raises
     ------
     ParameterError
-        If ``time_limit`` or ``wall_limit`` is not a positive number of seconds,
-        ``workers`` is not an integer of at least 1 or ``seed`` is not an integer in
-        ``[0, 2**31)``: values CP-SAT would misread.
+        If ``effort`` is not a positive number of seconds, ``deadline`` not a finite
+        number, ``workers`` not an integer of at least 1 or ``seed`` not an integer
+        in ``[0, 2**31)``: values CP-SAT would misread.
     """
 
-    time_limit: float = DEFAULT_TIME_LIMIT
+    effort: float = DEFAULT_EFFORT
     """The effort, in seconds. With ``deterministic``, a budget of CP-SAT deterministic
     time worth that many seconds (``DETERMINISTIC_UNITS_PER_SECOND`` units each), so
     where a run stops depends neither on the machine nor on its load; otherwise
-    wall-clock seconds. It decides what a run finds; it is not the cap on the call's
-    clock, which is ``wall_limit``."""
+    wall-clock seconds."""
 
     workers: int = DEFAULT_WORKERS
     """CP-SAT workers (``num_workers``). Part of the search: each count is another
@@ -52,20 +57,21 @@ class SolveParams:
     deterministic: bool = True
     """Reproducible runs: the effort counted in deterministic time and CP-SAT's
     portfolio interleaved in fixed batches. Otherwise the ordinary parallel portfolio
-    within ``time_limit`` wall-clock seconds."""
+    within ``effort`` wall-clock seconds."""
 
-    wall_limit: float | None = None
-    """A cap on the wall-clock seconds of the whole call, building the CP-SAT model
-    included, whatever the mode; None: only the backstop that follows from the effort.
-    Kept apart from ``time_limit``: the effort decides the result, the cap only cuts a
-    run short (and a deterministic run it cuts is not reproducible)."""
+    deadline: float | None = None
+    """The wall-clock cap: the moment on :func:`time.monotonic` at which every search
+    stops with what it has (:func:`deadline_in`); None: no cap at all. A call it cuts
+    is not reproducible; :func:`cut` says whether it has come."""
 
     def __post_init__(self) -> None:
-        for name, value in (("time_limit", self.time_limit), ("wall_limit", self.wall_limit)):
-            if value is None and name == "wall_limit":
-                continue
-            if not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
-                raise ParameterError(f"{name} must be a positive number of seconds, not {value!r}")
+        effort, deadline = self.effort, self.deadline
+        if not isinstance(effort, int | float) or not math.isfinite(effort) or effort <= 0:
+            raise ParameterError(f"effort must be a positive number of seconds, not {effort!r}")
+        if deadline is not None and (
+            not isinstance(deadline, int | float) or not math.isfinite(deadline)
+        ):
+            raise ParameterError(f"deadline must be a moment on time.monotonic(), not {deadline!r}")
         workers, seed = self.workers, self.seed
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ParameterError(f"workers must be an integer >= 1, not {workers!r}")
@@ -74,5 +80,21 @@ class SolveParams:
 
 
 DEFAULT_PARAMS = SolveParams()
-"""SolveParams: The defaults: DEFAULT_TIME_LIMIT seconds of deterministic effort, one
+"""SolveParams: The defaults: DEFAULT_EFFORT seconds of deterministic effort, one
 worker, seed 0, no wall-clock cap."""
+
+
+def deadline_in(seconds: float | None) -> float | None:
+    """The deadline ``seconds`` from now (None: no deadline), the one place a
+    wall-clock cap becomes a moment."""
+    return None if seconds is None else time.monotonic() + seconds
+
+
+def seconds_left(deadline: float | None) -> float:
+    """Wall-clock seconds until ``deadline`` (negative once past; inf for None)."""
+    return math.inf if deadline is None else deadline - time.monotonic()
+
+
+def cut(deadline: float | None) -> bool:
+    """Whether ``deadline`` has come: a search that asks stops with what it has."""
+    return deadline is not None and time.monotonic() >= deadline

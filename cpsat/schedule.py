@@ -115,7 +115,7 @@ class Schedule:
     conflict
         When infeasible: model items (guarded operations, precedences, after-one-of
         rules, spans, forbidden combinations) that cannot all hold together.
-    seed, workers, time_limit
+    seed, workers, effort
         The solver settings used.
     """
 
@@ -134,7 +134,7 @@ class Schedule:
     conflict: tuple[Conflict, ...]
     seed: int
     workers: int
-    time_limit: float
+    effort: float
 
     def operation(self, op_id: str) -> ScheduledOperation:
         """The scheduled operation ``op_id`` (KeyError if it is absent or unknown)."""
@@ -169,7 +169,7 @@ class Schedule:
             {
                 "seed": self.seed,
                 "workers": self.workers,
-                "time_limit": self.time_limit,
+                "effort": self.effort,
                 "objectives": [
                     {"name": o.name, "status": str(o.status), "value": o.value, "bound": o.bound}
                     for o in self.objectives

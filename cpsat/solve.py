@@ -1,16 +1,16 @@
 """Solve a scheduling model with CP-SAT and return a plain :class:`Schedule`.
 
-Reproducibility and the time limit
-----------------------------------
+Reproducibility, the effort and the deadline
+--------------------------------------------
 A solve's settings are one :class:`cpsat.SolveParams`, whose fields are named here.
-Runs are reproducible by default. ``time_limit`` is in seconds either way. With
+Runs are reproducible by default. ``effort`` is in seconds either way. With
 ``deterministic=True`` (the default) it becomes a budget of CP-SAT *deterministic
 time* (``max_deterministic_time``, a count of work rather than of seconds) of
-``DETERMINISTIC_UNITS_PER_SECOND * time_limit`` units, so where a run stops does not
+``DETERMINISTIC_UNITS_PER_SECOND * effort`` units, so where a run stops does not
 depend on the machine or its load; and ``interleave_search`` is on: CP-SAT runs its
 portfolio of strategies in fixed batches, synchronised between batches, so the result
 does not depend on thread timing either. The rate is calibrated so that, with one
-worker (the default), a run that uses its whole budget takes about ``time_limit``
+worker (the default), a run that uses its whole budget takes about ``effort``
 seconds on the 2-core development machine (docs/scheduler.md has the calibration).
 Interleaving is worth it even on one worker (docs/scheduler.md: ft10).
 
@@ -22,14 +22,11 @@ benchmarks/bench_workers.py). The budget is kept to about a batch's work.
 One worker is the default, the count the rate above is calibrated for, and
 ``deterministic=False`` the choice for every core within a wall-clock limit.
 
-``max_time_in_seconds`` is always set as well: as a wall-clock backstop of
-``WALL_CLOCK_FACTOR * workers * time_limit + WALL_CLOCK_SLACK`` seconds for
-deterministic runs (a run the backstop stops is not reproducible), as the limit itself
-otherwise. ``wall_limit``, a separate field, caps the whole call further when given.
-With ``deterministic=False`` the workers run CP-SAT's ordinary parallel portfolio:
-often faster on hard models, not repeatable.
-
-A command line's ``--time-limit SECONDS`` maps to ``SolveParams(time_limit=SECONDS)``.
+A deterministic run has no wall-clock limit at all unless ``deadline`` is given; then
+``max_time_in_seconds`` is what is left until it, and a run it stops is not
+reproducible. With ``deterministic=False`` the workers run CP-SAT's ordinary parallel
+portfolio within ``effort`` wall-clock seconds (and the deadline): often faster on hard
+models, not repeatable.
 
 Lexicographic objectives
 ------------------------
@@ -64,7 +61,7 @@ from cpsat.model import (
     SchedulingModel,
     SumOfEnds,
 )
-from cpsat.params import DEFAULT_PARAMS, SolveParams
+from cpsat.params import DEFAULT_PARAMS, SolveParams, seconds_left
 from cpsat.schedule import (
     ObjectiveResult,
     Schedule,
@@ -78,12 +75,6 @@ _LOG = logging.getLogger(__name__)
 
 DETERMINISTIC_UNITS_PER_SECOND = 0.3
 """float: Deterministic time units per second of time limit, in deterministic runs."""
-
-WALL_CLOCK_FACTOR = 5.0
-"""float: The wall-clock backstop of a deterministic run, per worker and second of limit."""
-
-WALL_CLOCK_SLACK = 1.0
-"""float: Seconds added to the wall-clock backstop, for model loading and presolve."""
 
 _BOUND_TOLERANCE = 1e-6
 """float: Slack when rounding CP-SAT's float objective bound up to an integer."""
@@ -105,12 +96,10 @@ def solve(
     model
         The model to schedule; it is checked first.
     params
-        The effort (``time_limit``: seconds for the whole solve, a deterministic budget
+        The effort (``effort``: seconds for the whole solve, a deterministic budget
         equivalent to them when ``deterministic``, wall-clock seconds otherwise), the
-        workers, the seed, the mode and the wall-clock cap of the whole call
-        (``wall_limit``: building the CP-SAT model included, deterministic runs too,
-        one it stops is not reproducible; None: only the backstop of the module
-        documentation, on CP-SAT's own time).
+        workers, the seed, the mode and the deadline (``deadline``: the wall-clock cap,
+        building the CP-SAT model included; a run it stops is not reproducible).
     hint
         A schedule of this or an earlier version of the model, used as a warm start;
         names it has that the model lacks are ignored.
@@ -165,8 +154,8 @@ def _run(
     explain: bool = False,
 ) -> Schedule:
     """Solve a built model within the budget and assemble the schedule; ``clock`` is
-    when the call began (building counts against ``params.wall_limit``)."""
-    budget = _Budget(params, time.perf_counter() - clock)
+    when the call began."""
+    budget = _Budget(params)
     outcome = _lexicographic(builder, budget, params.workers, params.seed, log, export)
     conflict: tuple[Item, ...] = ()
     if outcome.status is SolveStatus.INFEASIBLE and explain:
@@ -179,7 +168,7 @@ def _run(
         deterministic_time=budget.used_deterministic,
         seed=params.seed,
         workers=params.workers,
-        time_limit=params.time_limit,
+        effort=params.effort,
     )
 
 
@@ -325,7 +314,7 @@ def _never_longer(
             deterministic_time=result.deterministic_time,
             seed=params.seed,
             workers=params.workers,
-            time_limit=params.time_limit,
+            effort=params.effort,
         )
     bound = to_seconds(builder.static_ticks)
     makespan = result.makespan or 0.0
@@ -409,21 +398,16 @@ def _bound(builder: Builder, objective: Objective, bound: float) -> int | None:
 
 
 class _Budget:
-    """The time left for the stages of one solve, deterministic and wall-clock."""
+    """What is left for the stages of one solve: deterministic time (or, in the
+    nondeterministic mode, wall-clock seconds of effort) and the time to the deadline."""
 
-    def __init__(self, params: SolveParams, building: float) -> None:
-        time_limit = params.time_limit
+    def __init__(self, params: SolveParams) -> None:
         self.deterministic = params.deterministic
-        self.limit = DETERMINISTIC_UNITS_PER_SECOND * time_limit
-        self.wall_limit = time_limit
-        if params.deterministic:
-            self.wall_limit = WALL_CLOCK_FACTOR * params.workers * time_limit + WALL_CLOCK_SLACK
+        self.limit = DETERMINISTIC_UNITS_PER_SECOND * params.effort
+        self.deadline = params.deadline
+        self.effort_wall = math.inf if params.deterministic else params.effort
         self.used_deterministic = 0.0
         self.used_wall = 0.0
-        if params.wall_limit is not None:
-            # The caller's cap is on the whole call: building the CP-SAT model counts.
-            self.wall_limit = min(self.wall_limit, params.wall_limit)
-            self.used_wall = building
 
     def spend(self, solver: cp_model.CpSolver) -> None:
         """Account for one finished CP-SAT run."""
@@ -432,8 +416,9 @@ class _Budget:
 
     @property
     def wall_left(self) -> float:
-        """Wall-clock seconds left."""
-        return self.wall_limit - self.used_wall
+        """Wall-clock seconds left: of the effort (nondeterministic runs) and until the
+        deadline, whichever is less; inf when neither limits the run."""
+        return min(self.effort_wall - self.used_wall, seconds_left(self.deadline))
 
     @property
     def deterministic_left(self) -> float:
@@ -457,7 +442,8 @@ def _solver(
     solver = cp_model.CpSolver()
     params = solver.parameters
     params.catch_sigint_signal = False  # Ctrl-C stops the whole command (_interruptible)
-    params.max_time_in_seconds = max(budget.wall_left, 0.0)
+    if math.isfinite(budget.wall_left):
+        params.max_time_in_seconds = max(budget.wall_left, 0.0)
     params.num_workers = workers
     params.random_seed = seed
     if budget.deterministic:
@@ -716,7 +702,7 @@ def _schedule(
     deterministic_time: float,
     seed: int,
     workers: int,
-    time_limit: float,
+    effort: float,
 ) -> Schedule:
     """Assemble the plain schedule, in seconds."""
     solution = outcome.solution
@@ -768,5 +754,5 @@ def _schedule(
         conflict=conflict,
         seed=seed,
         workers=workers,
-        time_limit=float(time_limit),
+        effort=float(effort),
     )

@@ -14,6 +14,7 @@ from asp.status import OrderStatus
 from asp.task import Task
 from cpsat import Schedule, SchedulingModel, SolveParams, SolveStatus, solve, validate
 from tmp.bounds import ramp_up_idle, recipe_bound, with_bound
+from tmp.budget import order_conflicts
 from tmp.mating import flat_units
 from tmp.operations import OperationsModel, build_operations
 from tmp.scene import Scene
@@ -40,7 +41,7 @@ def no_schedule(model: SchedulingModel, params: SolveParams) -> Schedule:
         conflict=(),
         seed=params.seed,
         workers=params.workers,
-        time_limit=float(params.time_limit),
+        effort=float(params.effort),
     )
 
 
@@ -58,8 +59,8 @@ def schedule_one(
 
     Each anchor gives a smaller model with its own proven bound (tmp.bounds.recipe_bound);
     anchors are solved from the lowest bound up, each with the whole ``params`` (twice
-    when the symmetry-broken second solve runs; its ``time_limit`` is also clingo's
-    timeout for the anchor's placement order), skipping an anchor whose model is the
+    when the symmetry-broken second solve runs; clingo's search for the anchor's
+    placement order gets :func:`tmp.budget.order_conflicts` of its ``effort``), skipping an anchor whose model is the
     mirror image of one solved (tmp.symmetry.mirror),
     and one whose bound is no better than the best makespan found, or than ``cutoff``
     (a makespan the caller already has elsewhere), is pruned. The result is optimal
@@ -89,7 +90,10 @@ def schedule_one(
         if any(mirror(design, recipe, models[x], recipe, om, (x, a)) for x in solved):
             continue
         solved.append(a)
-        if plan_order(task, design, om, timeout=params.time_limit).status is OrderStatus.NONE:
+        order = plan_order(
+            task, design, om, conflicts=order_conflicts(params.effort), deadline=params.deadline
+        )
+        if order.status is OrderStatus.NONE:
             # Proven by clingo: no placement order with this anchor.
             last = no_schedule(om.model, params)
             continue
@@ -140,7 +144,7 @@ def _solve_anchor(
     if s.status in (SolveStatus.OPTIMAL, SolveStatus.INFEASIBLE):
         return s
     # A sharper human-side bound, worth its short solves only now.
-    ramped = recipe_bound(om, ramp_up_idle(om))
+    ramped = recipe_bound(om, ramp_up_idle(om, deadline=params.deadline))
     if ramped > om.model.known_lower_bound:
         om = replace(om, model=replace(om.model, known_lower_bound=ramped))
         s = replace(s, lower_bound=max(s.lower_bound, ramped))

@@ -19,7 +19,7 @@ from cpsat import IdleBefore, Operation, SchedulingModel, SolveParams, solve
 from tmp import ids
 from tmp.operations import OperationsModel
 
-RAMP_TIME_LIMIT = 5.0
+RAMP_EFFORT = 5.0
 """float: Seconds for each solve of :func:`ramp_up_idle`; what counts is the bound CP-SAT
 proves within them. The idle is harder to bound than the earliest time by which the
 work is done (which overstates the idle when the operation that reaches the work
@@ -159,7 +159,9 @@ def human_idle_bound(om: OperationsModel, ramp: float = 0.0) -> float:
     return 0.0 if best is math.inf else best
 
 
-def ramp_up_idle(om: OperationsModel, time_limit: float = RAMP_TIME_LIMIT) -> float:
+def ramp_up_idle(
+    om: OperationsModel, effort: float = RAMP_EFFORT, deadline: float | None = None
+) -> float:
     """A proven idle time of the one human before the build spots' work is done; 0 if
     none is proven or the model is not of that shape.
 
@@ -167,8 +169,8 @@ def ramp_up_idle(om: OperationsModel, time_limit: float = RAMP_TIME_LIMIT) -> fl
     has done W seconds of work (cpsat.IdleBefore), for W the spot work of each element.
     Every element's spot work precedes its move, so this idle comes before the last
     move, during which human_idle_bound counts the human idle too: the two add up. The
-    solves are short (``time_limit`` each); what they prove
-    (CP-SAT's bound, not a schedule found) is what counts.
+    solves are short (``effort`` each, within ``deadline``); what they prove (CP-SAT's
+    bound, not a schedule found) is what counts.
     """
     humans = [a.name for a in om.model.agents if a.kind == "human"]
     if len(humans) != 1 or len(om.options(ids.ANCHOR)) != 1:
@@ -184,16 +186,21 @@ def ramp_up_idle(om: OperationsModel, time_limit: float = RAMP_TIME_LIMIT) -> fl
             return 0.0  # spot work that may not happen, or not by the human alone
         spot[om.unit(meaning.element)] += min(o.seconds for o in op.options)
     return max(
-        (_proven_idle(om.model, human, work, time_limit) for work in sorted(set(spot.values()))),
+        (
+            _proven_idle(om.model, human, work, effort, deadline)
+            for work in sorted(set(spot.values()))
+        ),
         default=0.0,
     )
 
 
-def _proven_idle(model: SchedulingModel, agent: str, work: float, time_limit: float) -> float:
+def _proven_idle(
+    model: SchedulingModel, agent: str, work: float, effort: float, deadline: float | None
+) -> float:
     """CP-SAT's proven bound on ``agent``'s idle time before it has done ``work``."""
     s = solve(
         replace(model, objectives=(IdleBefore(agent, work),), known_lower_bound=0.0),
-        SolveParams(time_limit=time_limit),
+        SolveParams(effort=effort, deadline=deadline),
         explain=False,
     )
     return s.objectives[0].bound if s.objectives and s.objectives[0].bound is not None else 0.0

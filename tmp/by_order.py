@@ -1,27 +1,32 @@
 """A recipe scheduled from a placement order, the choose method's way (``docs/outputs.md``):
 clingo's order, the recipe's anchors swept, greedy schemes, the local search over their
 priorities, CP-SAT on time windows, on the recipe's own model, and on windows again,
-each search within its share of the plan's time limit (:class:`tmp.budget.Budget`).
+each search within its share of the plan's effort (:class:`tmp.budget.Budget`).
 """
 
 from __future__ import annotations
 
 import math
 import random
-import time
+from collections.abc import Callable
 from dataclasses import replace
 
 from asp.design import Design
 from asp.recipes import Recipe
 from asp.sequence import Order
 from asp.task import Task
-from cpsat import DEFAULT_PARAMS, Schedule, SolveParams, improve_windows, solve
+from cpsat import DEFAULT_PARAMS, Schedule, SolveParams, cut, improve_windows, solve
 from tmp.best_schedule import anchors, check_schedule, no_schedule, proven
 from tmp.bounds import with_bound
 from tmp.budget import GREEDY_PER_SECOND, POLISH_PER_SECOND, Budget
 from tmp.operations import OperationsModel, build_operations
 from tmp.scene import Scene
 from tmp.sequence import best_order, greedy_for, hint_for, in_order, plan_order, polish
+
+
+def _silent(_message: str) -> None:
+    """No progress lines."""
+
 
 SWEEP_TRIES = 8
 """int: At most this many greedy schedules with random priorities per anchor when a
@@ -49,16 +54,13 @@ def schedule_by_order(
     scheduled from it (:func:`recipe_schedules`: the anchor sweep, greedy schemes and
     CP-SAT in the best order, then the recipe's model with the anchor and the order
     free, hinted), the last search getting what the choose method gives the whole model
-    (:meth:`tmp.budget.Budget.alone`). ``params.time_limit`` is the plan's time limit,
-    also a wall-clock cap. Returns the model and the best schedule, its bound the
+    (:meth:`tmp.budget.Budget.alone`). ``params.effort`` is the plan's effort.
+    Returns the model and the best schedule, its bound the
     better of CP-SAT's and the recipe bound, or None when no placement order was found.
     """
-    clock = time.perf_counter()
     own = with_bound(own or build_operations(task, design, scene, recipe))
-    budget = Budget.alone(params.time_limit, clock)
-    order = plan_order(
-        task, design, own, timeout=budget.seconds("order"), conflicts=budget.conflicts()
-    )
+    budget = Budget.alone(params.effort)
+    order = plan_order(task, design, own, conflicts=budget.conflicts(), deadline=params.deadline)
     if not order.status.has_order:
         return None
     _placed, options, bound = recipe_schedules(
@@ -80,20 +82,23 @@ def recipe_schedules(
     order: Order,
     budget: Budget,
     params: SolveParams,
+    say: Callable[[str], None] = _silent,
 ) -> tuple[tuple[str, ...], list[tuple[OperationsModel, Schedule]], float]:
     """A recipe scheduled from a placement order, from the end of the budget's order
     share: the schedules in the best order (:func:`_ordered_schedules`), then CP-SAT on
     the recipe's own model ``own`` (with its bound, :func:`tmp.bounds.with_bound`), the
     anchor and the order free, hinted with the best (the own share), then time windows
     and changes of order again on the best of all, unless proven (the refine share).
-    ``params`` gives the workers, the seed and the mode. Returns the order, the
-    schedules found with their models, each checked by the validator, and the best
-    bound proven for the recipe (its own model's, or the recipe bound)."""
-    placed, found = _ordered_schedules(task, design, scene, recipe, order, budget, params)
+    ``params`` gives the workers, the seed and the mode; ``say`` hears each stage.
+    Returns the order, the schedules found with their models, each checked by the
+    validator, and the best bound proven for the recipe (its own model's, or the
+    recipe bound)."""
+    placed, found = _ordered_schedules(task, design, scene, recipe, order, budget, params, say)
     bound = own.model.known_lower_bound
-    if found and budget.own > 0:
+    if found and budget.own > 0 and not cut(params.deadline):
+        say(f"{task.name}: CP-SAT on the recipe's model, anchor and order free; {_best(found)}")
         hint = hint_for(own, found[0][1], recipe, placed)
-        settings = replace(params, time_limit=budget.seconds("own"), wall_limit=budget.cap("own"))
+        settings = replace(params, effort=budget.seconds("own"))
         free = solve(own.model, settings, hint=hint, explain=False)
         if free.status.has_solution:
             found.append((own, free))
@@ -101,13 +106,9 @@ def recipe_schedules(
     if found:
         om, best = min(found, key=lambda o: o[1].makespan or math.inf)
         if (best.makespan or 0.0) > bound + 1e-9:
+            say(f"{task.name}: time windows again; {_best(found)}, bound {bound}")
             refined = improve_windows(
-                om.model,
-                best,
-                _windows(params, budget.seconds("refine")),
-                # A backstop: what the check share adds to the refinement's own.
-                deadline=max(budget.until("own"), time.perf_counter())
-                + budget.seconds("refine", "check"),
+                om.model, best, _windows(params, budget.seconds("refine"))
             ).schedule
             if refined.makespan is not None and refined.makespan < (best.makespan or 0.0):
                 found.append((om, refined))
@@ -124,6 +125,7 @@ def _ordered_schedules(
     order: Order,
     budget: Budget,
     params: SolveParams,
+    say: Callable[[str], None],
 ) -> tuple[tuple[str, ...], list[tuple[OperationsModel, Schedule]]]:
     """The recipe's schedules in its best placement order: the anchor sweep
     (:func:`best_anchor`), greedy schemes over orders and priorities from the anchor it
@@ -132,7 +134,6 @@ def _ordered_schedules(
     best order (the window share); CP-SAT alone in the windows' time when no greedy
     schedule is found. Returns the order and the schedule found, if any, with its
     model."""
-    greedy_until = budget.until("schedule")
     tries = budget.count(GREEDY_PER_SECOND, "schedule")
     anchored, order, swept, spent = best_anchor(
         task,
@@ -142,38 +143,39 @@ def _ordered_schedules(
         order,
         budget,
         tries=tries // 2,
-        seed=params.seed,
-        deadline=greedy_until,
+        params=params,
     )
+    say(f"{task.name}: anchor {order.anchor}; greedy schemes over orders and priorities")
     placed, ordered, start = best_order(
-        anchored, order.order, max(0, tries - spent), params.seed, greedy_until, swept
+        anchored, order.order, max(0, tries - spent), params.seed, params.deadline, swept
     )
     ordered = with_bound(ordered)
     if start is not None:
-        polish_until = budget.until("polish")
         trials = budget.count(POLISH_PER_SECOND, "polish")
-        start = polish(ordered, placed, start, trials, params.seed, polish_until)
-        windows = improve_windows(
-            ordered.model,
-            start,
-            _windows(params, budget.seconds("window")),
-            # A backstop: what the own model's stage would have, after the share.
-            deadline=polish_until + budget.seconds("window", "own"),
+        say(
+            f"{task.name}: local search over the priorities, {trials} trials; best {start.makespan}"
         )
+        start = polish(ordered, placed, start, trials, params.seed, params.deadline)
+        say(f"{task.name}: CP-SAT on time windows; best {start.makespan}")
+        windows = improve_windows(ordered.model, start, _windows(params, budget.seconds("window")))
         return placed, [(ordered, windows.schedule)]
     # No greedy schedule in this order: CP-SAT alone, in the windows' time.
-    seconds = budget.seconds("window")
-    fixed = solve(
-        ordered.model, replace(params, time_limit=seconds, wall_limit=seconds), explain=False
-    )
+    fixed = solve(ordered.model, replace(params, effort=budget.seconds("window")), explain=False)
     return placed, [(ordered, fixed)] if fixed.status.has_solution else []
 
 
+def _best(found: list[tuple[OperationsModel, Schedule]]) -> str:
+    """The best makespan found so far, for progress lines."""
+    return f"best {min(s.makespan or math.inf for _om, s in found)}"
+
+
 def _windows(params: SolveParams, seconds: float) -> SolveParams:
-    """The settings of a time-window search of ``seconds``: the plan's workers and seed,
-    deterministic whatever the plan's mode (its effort is counted in deterministic
-    seconds, so it is reproducible), no cap of its own (its deadline is the cap)."""
-    return SolveParams(time_limit=seconds, workers=params.workers, seed=params.seed)
+    """The settings of a time-window search of ``seconds``: the plan's workers, seed and
+    deadline, deterministic whatever the plan's mode (its effort is counted in
+    deterministic seconds, so it is reproducible)."""
+    return SolveParams(
+        effort=seconds, workers=params.workers, seed=params.seed, deadline=params.deadline
+    )
 
 
 def best_anchor(
@@ -185,8 +187,7 @@ def best_anchor(
     budget: Budget,
     *,
     tries: int,
-    seed: int,
-    deadline: float,
+    params: SolveParams,
 ) -> tuple[OperationsModel, Order, Schedule | None, int]:
     """The recipe's anchor and placement order that schedule best greedily: clingo's
     cheapest order for each anchor (``order`` for its own), one greedy schedule with the
@@ -196,9 +197,8 @@ def best_anchor(
     clingo's cost is the human's work, which ties for many anchors (every bare dowel of
     the console) and says nothing of how well the robot's moves and the human's work
     interleave; a schedule does. Each anchor's order search has an equal part of one
-    order search's conflict budget (reproducible; one order share of the clock as a
-    backstop). Once one anchor has a schedule, the sweep stops at ``deadline`` on the
-    clock, keeping what it has. Returns the anchored model, its order, its best greedy
+    order search's conflict budget. Once one anchor has a schedule, the sweep stops at
+    ``params.deadline``, keeping what it has; the seed is ``params.seed``. Returns the anchored model, its order, its best greedy
     schedule (None if none) and the greedy schedules spent.
     """
     elements = sorted(anchors(design, recipe), key=lambda a: (a != order.anchor, a))
@@ -208,20 +208,18 @@ def best_anchor(
     first: OperationsModel | None = None  # clingo's anchor's model, the fallback
     spent = 0
     for a in elements:
-        if best is not None and time.perf_counter() > deadline:
+        if best is not None and cut(params.deadline):
             break
         om = build_operations(task, design, scene, recipe, anchors=(a,))
         found = order
         if a == order.anchor:
             first = om
         else:
-            found = plan_order(
-                task, design, om, timeout=budget.seconds("order"), conflicts=conflicts
-            )
+            found = plan_order(task, design, om, conflicts=conflicts, deadline=params.deadline)
             if not found.status.has_order:
                 continue
         model = in_order(om, found.order)
-        rng = random.Random(seed)
+        rng = random.Random(params.seed)
         runs = [greedy_for(model, found.order)]
         runs += [greedy_for(model, found.order, rng) for _ in range(each)]
         spent += len(runs)

@@ -9,7 +9,7 @@ CP-SAT solves the model with the hosts as choices, hinted with the best schedule
 a better plan and a bound over every recipe. Hosts that no recipe under the rules
 allows are removed first (the unary rules become domains); a recipe of the whole
 model that the rules reject is cut with clingo's core; the next plans exclude every
-recipe of the strategies already found. ``time_limit`` is per plan, shared by the
+recipe of the strategies already found. ``effort`` is per plan, shared by the
 searches (:class:`tmp.budget.Budget`).
 """
 
@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import math
 import random
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -35,7 +34,7 @@ from asp.sequence import Order
 from asp.status import OrderStatus
 from asp.strategies import Automorphism, act, automorphisms, strategy_id
 from asp.task import Task
-from cpsat import Forbidden, Guard, Schedule, SolveParams, solve
+from cpsat import Forbidden, Guard, Schedule, SolveParams, cut, solve
 from tmp import ids
 from tmp.best_schedule import check_schedule, proven, schedule_one
 from tmp.bounds import recipe_bound, with_bound
@@ -63,10 +62,10 @@ def rank_chosen(
     sample: int = 0,
 ) -> Ranking:
     """The ``top`` best plans, one per strategy, by choosing the recipe (module
-    docstring); ``params.time_limit`` is per plan and also a cap on its wall clock.
+    docstring); ``params.effort`` is per plan, ``params.deadline`` cuts.
     ``first`` is the first enumeration of the recipes, for the counts; ``sample``
     random recipes are also scheduled on their own, to report the spread."""
-    clock = time.perf_counter()  # each plan's wall clock; the first's counts the model
+    budget = Budget(params.effort)
     group = automorphisms(design)
     checked = bool(rules) or task.parts_mode == "manual"
     domains = host_domains(task, design, rules) if checked else None
@@ -81,8 +80,10 @@ def rank_chosen(
     cut_count = 0
     reason = ""
     while len(plans) < top:
-        budget = Budget(params.time_limit, clock)
-        order, reason = _placement_order(task, design, base, rules, excluded, budget, say)
+        if cut(params.deadline):
+            reason = "the time limit came before a plan was found"
+            break
+        order, reason = _placement_order(task, design, base, rules, excluded, budget, params, say)
         if order is None:
             break
         recipe = build_recipe(design, dict(order.hosts))
@@ -93,6 +94,7 @@ def rank_chosen(
         model = replace(
             base.model, forbidden=(*base.model.forbidden, *cuts), known_lower_bound=bound
         )
+        say(f"{task.name}: CP-SAT on every recipe at once (hosts and anchor free), hinted")
         whole, kept = _whole(
             task, design, rules, checked, replace(base, model=model), budget, params, hint
         )
@@ -103,7 +105,11 @@ def rank_chosen(
         elif kept is not None:
             found.append(kept)
         if not found:
-            reason = "no schedule of the placement order found within the time limit"
+            reason = (
+                "the time limit came before a schedule of the placement order was found"
+                if cut(params.deadline)
+                else "no schedule of the placement order found within the effort"
+            )
             break
         plan = _plan(
             task, design, scene, group, len(plans) + 1, found, max(bound, whole.lower_bound)
@@ -114,18 +120,14 @@ def rank_chosen(
             f"{task.name}: plan {len(plans)}: {s.status}, makespan {s.makespan}, bound {s.lower_bound}"
         )
         # The next plan comes from another strategy: exclude every image of this recipe.
-        clock = time.perf_counter()
         hosts = dict(plan.recipe.hosts)
         for image in sorted({tuple(sorted(act(sigma, hosts).items())) for sigma in group}):
-            cut, picks = _excluded(dict(image), variable, f"strategy {plan.strategy} found")
-            cuts.append(cut)
+            forbid, picks = _excluded(dict(image), variable, f"strategy {plan.strategy} found")
+            cuts.append(forbid)
             excluded.append(picks)
     spread, note = None, ""
     if sample:
-        order_seconds = Budget(params.time_limit, clock).seconds("order")
-        spread, note, sampled = _spread(
-            task, design, scene, rules, checked, params, sample, order_seconds, say
-        )
+        spread, note, sampled = _spread(task, design, scene, rules, checked, params, sample, say)
         solved += sampled
     count = (
         first.count
@@ -153,18 +155,25 @@ def _placement_order(
     rules: Sequence[str | Path],
     excluded: Sequence[Sequence[tuple[str, str]]],
     budget: Budget,
+    params: SolveParams,
     say: Callable[[str], None],
 ) -> tuple[Order | None, str]:
     """clingo's cheapest hosts, anchor and placement order in the whole model ``base``
-    under the rules, none of the ``excluded`` recipes, within the order share; None
-    and why when there is none or none was found."""
+    under the rules, none of the ``excluded`` recipes, within the order share's
+    conflicts; None and why when there is none or none was found."""
+    conflicts = budget.conflicts()
     order = plan_order(
-        task, design, base, rules, excluded, budget.seconds("order"), budget.conflicts()
+        task, design, base, rules, excluded, conflicts=conflicts, deadline=params.deadline
     )
     if order.status is OrderStatus.NONE:
         return None, why_no_order(base, order)
     if order.status is OrderStatus.UNKNOWN:
-        return None, f"no placement order found within {budget.seconds('order'):.1f} s"
+        if cut(params.deadline):
+            return None, "the time limit came before a placement order was found"
+        return None, (
+            f"no placement order found within {conflicts} conflicts of clingo "
+            "(a higher --effort searches longer)"
+        )
     assert order.cost is not None
     say(
         f"{task.name}: placement order ({order.status}, the hosts' human work "
@@ -190,7 +199,7 @@ def _from_order(
     them as a hint for the whole model ``base`` (None if there is none)."""
     own = with_bound(build_operations(task, design, scene, recipe))
     placed, schedules, _bound = recipe_schedules(
-        task, design, scene, recipe, own=own, order=order, budget=budget, params=params
+        task, design, scene, recipe, own=own, order=order, budget=budget, params=params, say=say
     )
     found: list[Found] = [(om, s, recipe) for om, s in schedules]
     if not found:
@@ -215,7 +224,7 @@ def _whole(
     the rest of the plan's budget: its schedule, checked, and the recipe it chose with
     it when the rules allow that recipe (``checked``), else the cut that excludes it
     (from clingo's core), or None without a schedule."""
-    settings = replace(params, time_limit=budget.rest(), wall_limit=budget.rest_cap())
+    settings = replace(params, effort=budget.rest())
     whole = solve(whole_om.model, settings, hint=hint, explain=False)
     if not whole.status.has_solution:
         return whole, None
@@ -261,8 +270,8 @@ def _excluded(
 ) -> tuple[Forbidden, tuple[tuple[str, str], ...]]:
     """The cut of CP-SAT and of clingo that exclude the recipe of ``hosts``: the hosts of
     the ``variable`` brackets, together."""
-    cut = Forbidden(tuple(Guard.pick(ids.host_choice(b), hosts[b]) for b in variable), why)
-    return cut, tuple((b, hosts[b]) for b in variable)
+    forbid = Forbidden(tuple(Guard.pick(ids.host_choice(b), hosts[b]) for b in variable), why)
+    return forbid, tuple((b, hosts[b]) for b in variable)
 
 
 def _spread(
@@ -273,18 +282,20 @@ def _spread(
     checked: bool,
     params: SolveParams,
     sample: int,
-    order_seconds: float,
     say: Callable[[str], None],
 ) -> tuple[tuple[float, float] | None, str, int]:
     """The best and worst makespan of ``sample`` random recipes (``params.seed``), each
     scheduled on its own (:func:`tmp.best_schedule.schedule_one`) when the rules allow
-    it and clingo finds it a placement order within ``order_seconds``; None if none has
-    a schedule. Returns it with a note of what it is over and the schedules solved."""
+    it and clingo does not prove it has no placement order within the order share's
+    conflicts; None if none has a schedule. Returns it with a note of what it is over and the schedules solved."""
     rng = random.Random(params.seed)
     makespans = []
     unordered = 0
     solved = 0
+    conflicts = Budget(params.effort).conflicts()
     for i in range(sample):
+        if cut(params.deadline):
+            break
         hosts = {
             b: rng.choice(sorted({c.component for c in design.joined(b)}))
             for b, _t in design.brackets
@@ -295,7 +306,8 @@ def _spread(
             if not ok:
                 continue
         own = build_operations(task, design, scene, r)
-        if plan_order(task, design, own, timeout=order_seconds).status is OrderStatus.NONE:
+        order = plan_order(task, design, own, conflicts=conflicts, deadline=params.deadline)
+        if order.status is OrderStatus.NONE:
             unordered += 1
             say(f"{task.name}: random recipe {i + 1}/{sample}: no placement order")
             continue

@@ -15,9 +15,10 @@ from typing import Any
 from asp.errors import AspError
 from asp.status import DesignStatus, RecipeStatus
 from cpsat.errors import CpsatError
-from cpsat.params import SolveParams
+from cpsat.params import SolveParams, cut, deadline_in
 from tmp import ids
-from tmp.errors import TmpError
+from tmp.effort import DEFAULT, EFFORTS, Effort, effort_from_text
+from tmp.errors import EffortError, TmpError
 from tmp.io import dumps_json
 from tmp.progress import Progress
 
@@ -31,6 +32,17 @@ WORKERS_HELP = (
 NONDET_HELP = (
     "CP-SAT's parallel portfolio with a wall-clock limit: proves more, faster, with "
     "--workers 2 or more, but runs are not reproducible"
+)
+
+EFFORT_HELP = (
+    "how hard to search: quick, default or thorough, or a number of deterministic "
+    "seconds per solve; the same input, seed and effort give the same result on any "
+    "machine load (docs/outputs.md)"
+)
+
+TIME_LIMIT_HELP = (
+    "a wall-clock cap, in seconds, on everything after the inputs are read: the "
+    "command ends then with the best it has and says it was cut (default: no cap)"
 )
 
 
@@ -139,13 +151,7 @@ def _add_schedule(sub, common: _Parser) -> None:
     s.add_argument("task", metavar="TASK")
     s.add_argument("--recipe", metavar="ID")
     s.add_argument("--scene", metavar="FILE")
-    s.add_argument(
-        "--time-limit",
-        type=_positive_float,
-        default=10.0,
-        metavar="S",
-        help="deterministic seconds (default 10)",
-    )
+    _add_effort(s)
     s.add_argument("--workers", type=_positive, default=1, metavar="N", help=WORKERS_HELP)
     s.add_argument("--seed", type=_nonnegative, default=0, metavar="N")
     s.add_argument("--nondeterministic", action="store_true", help=NONDET_HELP)
@@ -169,13 +175,7 @@ def _add_solve(sub, common: _Parser) -> None:
     v.add_argument(
         "--objective", choices=("makespan",), default="makespan", help="what ranks plans"
     )
-    v.add_argument(
-        "--time-limit",
-        type=_positive_float,
-        default=10.0,
-        metavar="S",
-        help="per schedule, deterministic seconds",
-    )
+    _add_effort(v)
     v.add_argument("--workers", type=_positive, default=1, metavar="N", help=WORKERS_HELP)
     v.add_argument("--seed", type=_nonnegative, default=0, metavar="N")
     v.add_argument("--nondeterministic", action="store_true", help=NONDET_HELP)
@@ -195,12 +195,30 @@ def _add_solve(sub, common: _Parser) -> None:
     v.add_argument(
         "--max-recipes",
         type=_positive,
-        default=30,
+        default=None,
         metavar="N",
-        help="schedule at most N recipes (enumerate; default 30); the ranking says what is unproven",
+        help="schedule at most N recipes (enumerate; default: the effort's, 30 for default); "
+        "the ranking says what is unproven",
     )
     v.add_argument("--design", type=_positive, default=None, metavar="N")
     v.set_defaults(run=_cmd_solve)
+
+
+def _add_effort(parser: _Parser) -> None:
+    """``--effort`` and ``--time-limit``: what decides the result, and the cap that cuts."""
+    parser.add_argument(
+        "--effort", type=_effort, default=EFFORTS[DEFAULT], metavar="E", help=EFFORT_HELP
+    )
+    parser.add_argument(
+        "--time-limit", type=_positive_float, default=None, metavar="S", help=TIME_LIMIT_HELP
+    )
+
+
+def _effort(text: str) -> Effort:
+    try:
+        return effort_from_text(text)
+    except EffortError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--effort: ")) from None
 
 
 def _positive_float(text: str) -> float:
@@ -239,10 +257,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INPUT
     except SystemExit as exc:  # --help and --version
         return int(exc.code or 0)
-    progress = Progress(quiet=args.quiet)
     run: Callable[[argparse.Namespace, Progress], int] = args.run
     try:
-        return run(args, progress)
+        with Progress(quiet=args.quiet) as progress:
+            return run(args, progress)
     except (AspError, CpsatError, TmpError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_INPUT
@@ -515,8 +533,12 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
     if loaded is None:
         return EXIT_UNSOLVED
     task, design, recipe, scene = loaded
-    progress.say(f"{task.name}: scheduling recipe {recipe.id} (time limit {args.time_limit})")
-    result = schedule_recipe(task, design, recipe, scene, _solve_params(args))
+    progress.say(f"{task.name}: scheduling recipe {recipe.id} (effort {args.effort.name})")
+    params = _solve_params(args)
+    result = schedule_recipe(task, design, recipe, scene, params)
+    was_cut = cut(params.deadline)
+    if was_cut:
+        progress.warn(f"--time-limit {args.time_limit:g} s cut the search: the best found by then")
     sched = result.schedule
     progress.say(
         f"{task.name}: {sched.status}, makespan {sched.makespan}, bound {sched.lower_bound}"
@@ -541,6 +563,8 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
             "recipe": recipe.id,
             "sequential": result.sequential,
             "reason": result.reason,
+            "effort": args.effort.name,
+            "cut": was_cut,
             **sched.to_dict(timing=False),
         }
         print(dumps_json(doc), end="")
@@ -555,7 +579,7 @@ def _print_schedule(task: Any, recipe: Any, result: Any) -> None:
         why = (
             result.reason
             or "; ".join(str(c) for c in s.conflict)
-            or "no schedule found within the time limit"
+            or "no schedule found within the effort or the time limit"
         )
         print(f"{task.name} recipe {recipe.id}: {s.status}: {why}")
         return
@@ -575,13 +599,15 @@ def _print_agents(s: Any) -> None:
 
 
 def _solve_params(args: argparse.Namespace) -> SolveParams:
-    """The solve settings of ``--time-limit``, ``--workers``, ``--seed`` and
-    ``--nondeterministic``."""
+    """The solve settings of ``--effort`` (per solve), ``--workers``, ``--seed``,
+    ``--nondeterministic`` and ``--time-limit``, whose deadline starts now: call this
+    once the inputs are read."""
     return SolveParams(
-        time_limit=args.time_limit,
+        effort=args.effort.solve_seconds,
         workers=args.workers,
         seed=args.seed,
         deterministic=not args.nondeterministic,
+        deadline=deadline_in(args.time_limit),
     )
 
 
@@ -605,6 +631,8 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         return EXIT_UNSOLVED
     for w in task.warnings:
         progress.warn(w)
+    effort: Effort = args.effort
+    max_recipes = effort.max_recipes if args.max_recipes is None else args.max_recipes
     ranking = rank(
         task,
         design,
@@ -615,16 +643,22 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         progress=progress.say,
         method=args.method,
         sample=args.sample,
-        limit=args.max_recipes,
+        limit=max_recipes,
+        plan_effort=effort.plan_seconds,
     )
+    if ranking.cut:
+        progress.warn(
+            f"--time-limit {args.time_limit:g} s cut the search: the best found by then, "
+            f"not what effort {effort.name} gives"
+        )
     settings = {
-        "time_limit": args.time_limit,
+        **effort.to_dict(),
         "workers": args.workers,
         "seed": args.seed,
         "deterministic": not args.nondeterministic,
         "scene": scene.name,
         "objective": args.objective,
-        "max_recipes": args.max_recipes,
+        "max_recipes": max_recipes,
     }
     files: dict[str, bytes] = {}
     if args.out:
@@ -651,14 +685,20 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
 
 
 def _print_ranking(ranking: Any) -> None:
+    note = " (cut by --time-limit)" if ranking.cut else ""
     if not ranking.plans:
-        print(f"{ranking.task}: no plan: {ranking.reason}")
+        print(f"{ranking.task}: no plan{note}: {ranking.reason}")
         return
     count = "?" if ranking.recipes is None else f"{ranking.recipes}"
     print(
         f"{ranking.task}: {count} recipes, {ranking.strategies if ranking.strategies is not None else '?'} strategies; "
-        f"method {ranking.method}, {ranking.scheduled} schedules solved"
+        f"method {ranking.method}, {ranking.scheduled} schedules solved{note}"
     )
+    if ranking.cut:
+        print(
+            "  cut: --time-limit came before the search ended; these are the best plans "
+            "found by then (the same effort without the cap may give better ones)"
+        )
     if ranking.method == "enumerate":
         if ranking.proven:
             print(
@@ -674,7 +714,7 @@ def _print_ranking(ranking: Any) -> None:
                 f"{ranking.pruned} recipes pruned by their bounds, {ranking.mirrors} mirror images"
             )
             print(
-                "  a longer --time-limit, a larger --max-recipes or more --workers (four on "
+                "  a higher --effort, a larger --max-recipes or more --workers (four on "
                 "two cores: docs/scheduler.md) may prove it"
             )
     if ranking.spread is not None:

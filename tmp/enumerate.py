@@ -15,7 +15,7 @@ from asp.design import Design
 from asp.recipes import Recipe
 from asp.strategies import automorphisms, strategy_id
 from asp.task import Task
-from cpsat import Schedule, SolveParams, SolveStatus
+from cpsat import Schedule, SolveParams, SolveStatus, cut
 from tmp.best_schedule import schedule_one
 from tmp.bounds import recipe_bound
 from tmp.operations import OperationsModel, build_operations
@@ -61,17 +61,22 @@ def rank_enumerated(
     :func:`tmp.best_schedule.schedule_one` with ``params``; ``sample`` recipes drawn at
     random (``params.seed``) are scheduled whatever their bounds, for the spread. With
     ``limit``, at most that many recipes are scheduled (mirror images are free); the
-    rest are reported as unproven when their bounds could have let them rank.
-    ``strategies`` is the count of strategies to report.
+    rest are reported as unproven when their bounds could have let them rank. When
+    ``params.deadline`` comes, the recipes not yet bounded or scheduled are left
+    (``why`` "cut") and the ranking says it was cut. ``strategies`` is the count of
+    strategies to report.
     """
     group = automorphisms(design)
     done: list[Done] = []
     full: dict[str, OperationsModel] = {}  # recipe id -> the recipe's own model
-    for r in recipes:
+    for k, r in enumerate(recipes):
+        if cut(params.deadline):
+            say(f"{task.name}: the time limit came after {k} of {len(recipes)} recipes bounded")
+            break
         sid = r.strategy or strategy_id(design, group, dict(r.hosts))
         full[r.id] = build_operations(task, design, scene, r)
         done.append(Done(r, sid, recipe_bound(full[r.id])))
-    say(f"{task.name}: {len(recipes)} recipes bounded; best-first branch and bound")
+    say(f"{task.name}: {len(done)} recipes bounded; best-first branch and bound")
     done = breadth_first(done)
     if sample:
         rng = random.Random(params.seed)
@@ -99,7 +104,7 @@ def rank_enumerated(
                 members_scheduled=members,
             )
         )
-    return _ranking(task, done, plans, top, strategies)
+    return _ranking(task, done, plans, top, strategies, len(done) < len(recipes))
 
 
 def _branch_and_bound(
@@ -128,6 +133,9 @@ def _branch_and_bound(
         if limit is not None and count >= limit:
             done[i] = replace(d, why="limit")
             continue
+        if cut(params.deadline):
+            done[i] = replace(d, why="cut")
+            continue
         if i not in sampled:
             if d.bound >= kth - 1e-9:
                 done[i] = replace(d, why="pruned")
@@ -151,6 +159,10 @@ def _branch_and_bound(
             done[i] = replace(d, result=twin.result, mirror_of=twin.recipe.id)
             continue
         cutoff = math.inf if i in sampled else min(kth, own)
+        say(
+            f"{task.name}: scheduling recipe {d.recipe.id} ({count + 1} scheduled, bound "
+            f"{d.bound:.1f}); best so far {_best_so_far(best, top)}"
+        )
         result = schedule_one(task, design, scene, d.recipe, params, cutoff=cutoff, explain=False)
         count += 1
         if result is None:
@@ -169,11 +181,24 @@ def _branch_and_bound(
     return done, best
 
 
+def _best_so_far(best: dict[str, tuple[float, str]], top: int) -> str:
+    """The best strategy makespans found so far, for progress lines."""
+    values = sorted(m for m, _r in best.values())[:top]
+    return ", ".join(f"{m:.1f}" for m in values) if values else "none"
+
+
 def _ranking(
-    task: Task, done: list[Done], plans: list[Plan], top: int, strategies: int | None
+    task: Task,
+    done: list[Done],
+    plans: list[Plan],
+    top: int,
+    strategies: int | None,
+    short: bool,
 ) -> Ranking:
-    """The ranking of the plans found, with what the search learnt of every recipe."""
+    """The ranking of the plans found, with what the search learnt of every recipe;
+    ``short``: the deadline came before every recipe was bounded."""
     unproven = _unproven(done, plans, top)
+    cut_short = short or any(d.why == "cut" for d in done)
     scheduled = [d for d in done if d.result is not None and not d.mirror_of]
     makespans = [d.result[1].makespan for d in scheduled if d.result[1].status.has_solution]
     spread = (min(makespans), max(makespans)) if makespans else None
@@ -187,11 +212,12 @@ def _ranking(
         spread,
         f"over the {len(makespans)} recipes scheduled",
         reason="" if plans else _reason(done),
-        proven=bool(plans) and not unproven,
+        proven=bool(plans) and not unproven and not cut_short,
         unproven=tuple(sorted(set(unproven))),
-        pruned=sum(1 for d in done if d.result is None and d.why != "limit"),
-        unscheduled=sum(1 for d in done if d.why == "limit"),
+        pruned=sum(1 for d in done if d.result is None and d.why not in _LEFT),
+        unscheduled=sum(1 for d in done if d.why in _LEFT),
         mirrors=sum(1 for d in done if d.mirror_of),
+        cut=cut_short,
     )
 
 
@@ -207,7 +233,7 @@ def _unproven(done: list[Done], plans: list[Plan], top: int) -> list[str]:
             continue
         needed = top_value.get(d.strategy, kth)
         if d.result is None:
-            if d.why == "limit" and d.bound < needed - 1e-9:
+            if d.why in _LEFT and d.bound < needed - 1e-9:
                 unproven.append(d.recipe.id)
             continue
         s = d.result[1]
@@ -224,15 +250,21 @@ def _reason(done: list[Done]) -> str:
         for d in done
         if d.result is not None and d.result[1].status is SolveStatus.TIMEOUT and not d.mirror_of
     ]
+    if any(d.why == "cut" for d in done) or not done:
+        return "the time limit came before a plan was found"
     left = sum(1 for d in done if d.why == "limit")
     if timed_out or left:
         return (
             f"no schedule found: {_count(len(timed_out), 'recipe')} scheduled without a "
-            f"schedule or a proof within --time-limit ({', '.join(timed_out[:3])}"
+            f"schedule or a proof within the effort ({', '.join(timed_out[:3])}"
             f"{', ...' if len(timed_out) > 3 else ''}), {left} not scheduled within "
-            "--max-recipes; a longer --time-limit or a larger --max-recipes may find one"
+            "--max-recipes; a higher --effort or a larger --max-recipes may find one"
         )
     return "no recipe has a schedule (every one is infeasible; see coassembly schedule)"
+
+
+_LEFT = ("limit", "cut")
+"""The ``why`` of recipes left unscheduled by the search's end, not by their bounds."""
 
 
 def _count(n: int, noun: str) -> str:

@@ -20,3 +20,7 @@ class SceneFileError(TmpError, ValueError):
 
 class MotionError(TmpError):
     """A motion query was malformed (an unknown body, a pose of the wrong shape)."""
+
+
+class EffortError(TmpError, ValueError):
+    """An effort that is neither a named effort nor a positive number of seconds."""

@@ -15,7 +15,7 @@ from tmp import ids
 from tmp.operations import OperationsModel, assign_spots
 from tmp.ranked import Plan, Ranking, sequential_time
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 PLANS_JSON = "plans.json"
 """str: The manifest of a run's set of files in ``--out``, written last."""
 
@@ -120,6 +120,7 @@ def plans_document(
         "pruned": ranking.pruned,
         "mirrors": ranking.mirrors,
         "unscheduled": ranking.unscheduled,
+        "cut": ranking.cut,
         "plans": [plan_document(p) for p in ranking.plans],
     }
 

@@ -137,9 +137,10 @@ def schedule_recipe(
     recipe of up to LARGE_RECIPE operations is scheduled by the branch and bound over
     its anchors (tmp.best_schedule.schedule_one, ``params`` per solve); a larger one
     (the console's) from clingo's placement order (tmp.by_order.schedule_by_order,
-    ``params.time_limit`` in all), since one solve per anchor would take far too long.
+    ``params.effort`` in all), since one solve per anchor would take far too long.
     """
     from tmp.best_schedule import no_schedule, schedule_one
+    from tmp.budget import order_conflicts
     from tmp.by_order import schedule_by_order
     from tmp.operations import build_operations
     from tmp.sequence import plan_order, why_no_order
@@ -148,17 +149,29 @@ def schedule_recipe(
     if len(whole.model.operations) > LARGE_RECIPE:
         result = schedule_by_order(task, design, scene, recipe, params, own=whole)
         if result is None:
-            # Say why: clingo again, now with the whole time limit to prove there is none.
-            order = plan_order(task, design, whole, timeout=params.time_limit)
+            # Say why: clingo again, now with the whole effort to prove there is none.
+            order = plan_order(
+                task,
+                design,
+                whole,
+                conflicts=order_conflicts(params.effort, 1.0),
+                deadline=params.deadline,
+            )
             reason = (
                 why_no_order(whole, order)
                 if order.status is OrderStatus.NONE
-                else "no placement order found within the time limit"
+                else "no placement order found within the effort"
             )
             empty = no_schedule(whole.model, params)
             return Scheduled(whole, empty, (), 0.0, reason)
     else:
-        order = plan_order(task, design, whole, timeout=params.time_limit)
+        order = plan_order(
+            task,
+            design,
+            whole,
+            conflicts=order_conflicts(params.effort, 1.0),
+            deadline=params.deadline,
+        )
         if order.status is OrderStatus.NONE:
             empty = no_schedule(whole.model, params)
             return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))

@@ -53,7 +53,8 @@ class Ranking:
     unproven: tuple[str, ...] = ()  # recipes whose schedules leave the ranking unproven
     pruned: int = 0  # recipes not scheduled: their bounds show they cannot rank
     mirrors: int = 0  # recipes not scheduled: the model of one scheduled, renamed
-    unscheduled: int = 0  # recipes left when the limit on schedules was reached
+    unscheduled: int = 0  # recipes left when the limit on schedules or the deadline came
+    cut: bool = False  # the deadline (SolveParams.deadline) came before the search ended
 
 
 def sequential_time(schedule: Schedule) -> float:

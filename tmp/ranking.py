@@ -18,13 +18,14 @@ The result is a :class:`tmp.ranked.Ranking`.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 
 from asp.design import Design
 from asp.recipes import count_without_rules, enumerate_recipes
 from asp.status import RecipeStatus
 from asp.task import Task
-from cpsat import DEFAULT_PARAMS, SolveParams
+from cpsat import DEFAULT_PARAMS, SolveParams, cut
 from tmp.choose import rank_chosen
 from tmp.enumerate import rank_enumerated
 from tmp.ranked import Ranking
@@ -46,22 +47,46 @@ def rank(
     method: str | None = None,
     sample: int = 0,
     limit: int | None = None,
+    plan_effort: float | None = None,
 ) -> Ranking:
     """The ``top`` best plans, one per strategy (module docstring), the hosts under the
     user's ``rules``.
 
-    ``params.time_limit`` is per CP-SAT solve (enumerate, with the rest of ``params``)
-    or per plan (choose, which sets the effort and the wall-clock cap of each of its
-    searches from it). ``method`` forces ``"enumerate"`` or ``"choose"``; ``sample``
+    ``params.effort`` is per CP-SAT solve (enumerate, with the rest of ``params``)
+    or, unless ``plan_effort`` gives another, per plan (choose, which shares it among
+    its searches); ``params.deadline``, the wall-clock cap, only cuts, and the ranking
+    says so (``cut``). ``method`` forces ``"enumerate"`` or ``"choose"``; ``sample``
     random recipes are also scheduled on their own, to report the spread; ``limit``
     caps the recipes the enumerate method schedules (a count, so that runs stay
     reproducible). ``progress`` hears what is being done.
     """
+    ranking = _rank(
+        task, design, scene, params, rules, top, progress, method, sample, limit, plan_effort
+    )
+    # Whatever stage the deadline came in, a search may have been cut short.
+    return replace(ranking, cut=ranking.cut or cut(params.deadline))
+
+
+def _rank(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    params: SolveParams,
+    rules: Sequence[str | Path],
+    top: int,
+    progress: Callable[[str], None] | None,
+    method: str | None,
+    sample: int,
+    limit: int | None,
+    plan_effort: float | None,
+) -> Ranking:
+    """:func:`rank`, without the last look at the clock."""
     say = progress or (lambda _m: None)
     counted = not rules and task.parts_mode != "manual"
     many = counted and count_without_rules(design) > ENUMERATE_LIMIT
     # Without rules the counts are exact at once: do not list recipes the choose method
     # does not use.
+    say(f"{task.name}: enumerating the recipes" + (" under the rules" if rules else ""))
     first = enumerate_recipes(
         task, design, rules, limit=1 if many and method != "enumerate" else ENUMERATE_LIMIT + 1
     )
@@ -84,6 +109,7 @@ def rank(
             sample=sample,
             limit=limit,
         )
+    per_plan = params if plan_effort is None else replace(params, effort=plan_effort)
     return rank_chosen(
-        task, design, scene, params, rules=rules, top=top, say=say, first=first, sample=sample
+        task, design, scene, per_plan, rules=rules, top=top, say=say, first=first, sample=sample
     )

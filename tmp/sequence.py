@@ -16,7 +16,6 @@ model where the hosts and the anchor are free (:func:`hint_for`).
 from __future__ import annotations
 
 import random
-import time
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -25,7 +24,7 @@ from asp.design import Design
 from asp.recipes import Recipe
 from asp.sequence import HostCost, Mating, Order, find_order
 from asp.task import Task
-from cpsat import Precedence, Schedule
+from cpsat import Precedence, Schedule, cut, seconds_left
 from cpsat.greedy import greedy_schedule, improve_priorities
 from tmp import ids
 from tmp.bounds import host_work
@@ -72,14 +71,17 @@ def plan_order(
     om: OperationsModel,
     rules: Sequence[str | Path] = (),
     cuts: Sequence[Sequence[tuple[str, str]]] = (),
-    timeout: float = 10.0,
+    *,
     conflicts: int | None = None,
+    deadline: float | None = None,
 ) -> Order:
     """The cheapest placement order for the hosts and anchors that ``om`` allows.
 
     The hosts satisfy the user's ``rules``; each cut is a set of (bracket, host) that
-    may not all hold. ``timeout`` is in wall-clock seconds; ``conflicts``, a budget
-    in clingo's conflicts, makes an unproven result reproducible.
+    may not all hold. ``conflicts``, a budget in clingo's conflicts (for the search,
+    and for each step of shrinking an explanation), makes an unproven result
+    reproducible (None: search until proven, for small models); ``deadline``
+    (:attr:`cpsat.SolveParams.deadline`) only cuts.
     """
     anchors = om.options(ids.ANCHOR)
     return find_order(
@@ -91,7 +93,7 @@ def plan_order(
         dict(om.candidates),
         anchors,
         (*(c.hosts for c in om.cuts), *cuts),
-        timeout,
+        None if deadline is None else max(0.0, seconds_left(deadline)),
         dict(om.units),
         conflicts,
     )
@@ -175,7 +177,7 @@ def best_order(
     order: Sequence[str],
     tries: int,
     seed: int,
-    deadline: float,
+    deadline: float | None = None,
     start: Schedule | None = None,
 ) -> tuple[tuple[str, ...], OperationsModel, Schedule | None]:
     """A better order for a recipe (``om``, its anchor ``order[0]``) by hill climbing.
@@ -184,7 +186,7 @@ def best_order(
     the order and schedules it greedily with random priorities (:func:`greedy_for`
     with ``rng``); a valid order or schedule that is no longer replaces the current
     one. ``tries`` steps are scheduled, with ``random.Random(seed)``, or fewer when
-    ``time.perf_counter()`` passes ``deadline``. The climb starts from ``start``, a
+    ``deadline`` (the wall-clock cap, :attr:`cpsat.SolveParams.deadline`) comes first. The climb starts from ``start``, a
     schedule of ``order`` already in hand, else from the greedy schedule with the
     default priorities. Returns the order, its model and its best greedy schedule (None
     when the greedy scheme gets stuck).
@@ -194,7 +196,7 @@ def best_order(
     best_om = in_order(om, best)
     best_s = start if start is not None else greedy_for(best_om, best)
     done = 0
-    while done < tries and best_s is not None and time.perf_counter() < deadline:
+    while done < tries and best_s is not None and not cut(deadline):
         if rng.random() < 0.5:
             done += 1
             s = greedy_for(best_om, best, rng)
@@ -290,7 +292,7 @@ def polish(
     start: Schedule,
     tries: int,
     seed: int,
-    deadline: float,
+    deadline: float | None = None,
 ) -> Schedule:
     """``start``, a greedy schedule of :func:`in_order`'s model for ``order``, improved
     by the local search over the greedy scheme's priorities

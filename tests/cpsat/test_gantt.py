@@ -86,7 +86,7 @@ def test_a_long_schedule_wraps_into_rows_and_labels_never_overlap() -> None:
         ops,
         precedences=tuple(Precedence(f"op{i}", f"op{i + 1}") for i in range(39)),
     )
-    s = solve(model, SolveParams(time_limit=5))
+    s = solve(model, SolveParams(effort=5))
     figure = plot_gantt(s)
     assert len(figure.axes) >= 2
     renderer = figure.canvas.get_renderer()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import pytest
@@ -21,12 +22,14 @@ from cpsat import (
     Resource,
     SchedulingModel,
     SolveParams,
+    SolveStatus,
     Span,
     solve,
     validate,
 )
 from cpsat.bounds import lower_bound_ticks
 from cpsat.greedy import greedy_schedule, improve_priorities
+from cpsat.params import deadline_in
 from cpsat.time import to_seconds
 from tests.cpsat.test_properties import models
 
@@ -95,11 +98,16 @@ def test_greedy_stuck() -> None:
     assert greedy_schedule(model, {}, {"b<c": False}, priority=lambda op: (op,)) is None
 
 
-def test_wall_limit() -> None:
+def test_deadline() -> None:
+    """A deadline must be a moment; one far ahead does not change the result, and one
+    already past stops the search at once, with what it has (here nothing)."""
     model = _model()
-    with pytest.raises(ParameterError, match="wall_limit"):
-        solve(model, SolveParams(wall_limit=0))
-    assert solve(model, SolveParams(wall_limit=5)).status.has_solution
+    with pytest.raises(ParameterError, match="deadline"):
+        solve(model, SolveParams(deadline=math.inf))
+    plain = solve(model, SolveParams()).to_dict(timing=False)
+    assert solve(model, SolveParams(deadline=deadline_in(600))).to_dict(timing=False) == plain
+    late = solve(model, SolveParams(deadline=deadline_in(-1.0)))
+    assert late.status is SolveStatus.TIMEOUT and plain["status"] == "optimal"
 
 
 def sliver_model() -> SchedulingModel:

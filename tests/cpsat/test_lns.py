@@ -51,7 +51,7 @@ def test_a_window_closes_the_gap_and_pulls_the_rest_in() -> None:
     lets four builds fill the move; the fifth build, after the window, comes one second
     earlier: 28 s, the human's load, so optimal."""
     model, start = _slivered()
-    better = reschedule_window(model, start, 4.0, 24.0, SolveParams(time_limit=5))
+    better = reschedule_window(model, start, 4.0, 24.0, SolveParams(effort=5))
     assert not validate(model, better)
     assert better.makespan == 28.0 and better.status is SolveStatus.OPTIMAL
     assert better.operation("a") == start.operation("a")  # before the window: kept
@@ -60,7 +60,7 @@ def test_a_window_closes_the_gap_and_pulls_the_rest_in() -> None:
 
 def test_a_window_without_the_gap_changes_nothing() -> None:
     model, start = _slivered()
-    same = reschedule_window(model, start, 0.0, 4.0, SolveParams(time_limit=5))
+    same = reschedule_window(model, start, 0.0, 4.0, SolveParams(effort=5))
     assert same.makespan == 29.0 and same.status is SolveStatus.FEASIBLE
     assert same.lower_bound == 28.0  # the model's bound, not the window's
 
@@ -74,7 +74,7 @@ def test_improve_windows_reaches_the_bound_and_is_reproducible() -> None:
     assert (again.schedule.operations, again.windows) == (found.schedule.operations, found.windows)
     assert improve_windows(model, start, windows=0).schedule is start
     assert (
-        improve_windows(model, start, SolveParams(time_limit=0.5)).windows == 0
+        improve_windows(model, start, SolveParams(effort=0.5)).windows == 0
     )  # under a window's least
 
 
@@ -84,9 +84,9 @@ def test_reschedule_window_is_valid_keeps_the_past_and_never_longer(
     model: SchedulingModel, start: float, width: float
 ) -> None:
     model = replace(model, objectives=(Makespan(),))
-    s = solve(model, SolveParams(time_limit=2), explain=False)
+    s = solve(model, SolveParams(effort=2), explain=False)
     assume(s.status.has_solution)
-    new = reschedule_window(model, s, start, start + width, SolveParams(time_limit=2))
+    new = reschedule_window(model, s, start, start + width, SolveParams(effort=2))
     assert not validate(model, new)
     assert new.makespan is not None and s.makespan is not None
     assert new.makespan <= s.makespan + 1e-9

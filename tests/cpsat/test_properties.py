@@ -334,7 +334,7 @@ def brute_force(model: SchedulingModel) -> Schedule | None:
         conflict=(),
         seed=0,
         workers=1,
-        time_limit=0,
+        effort=0,
     )
 
 

@@ -86,12 +86,12 @@ def test_a_deferral_closes_the_sliver() -> None:
     model, start = _split_build()
     order = deferred(model, start, "ann", "snap", 26.0, 1)
     assert order == ["a", "x", "y", "z", "w", "h", "b"]
-    better = retime(model, start, {"ann": order}, SolveParams(time_limit=5))
+    better = retime(model, start, {"ann": order}, SolveParams(effort=5))
     assert not validate(model, better)
     assert better.makespan == 25.0 and better.status is SolveStatus.OPTIMAL
     assert _order(better, "ann") == order
     # In its own order the schedule is already as short as it can be.
-    same = retime(model, start, {}, SolveParams(time_limit=5))
+    same = retime(model, start, {}, SolveParams(effort=5))
     assert same.makespan == 26.0 and same.status is SolveStatus.FEASIBLE
     assert same.lower_bound == 25.0
     # Nothing of the kind before 0 s, and only one snap to defer.
@@ -113,7 +113,7 @@ def test_an_order_with_no_schedule_keeps_the_schedule() -> None:
     """``b`` before the hold it must follow: no schedule, so the schedule as it was."""
     model, start = _split_build()
     order = ["x", "a", "y", "z", "w", "b", "h"]
-    kept = retime(model, start, {"ann": order}, SolveParams(time_limit=5))
+    kept = retime(model, start, {"ann": order}, SolveParams(effort=5))
     assert kept.operations == start.operations and kept.makespan == 26.0
 
 
@@ -142,14 +142,14 @@ def test_retimed_orders_are_valid_followed_and_never_longer(
     result validates, is never longer, keeps the choices and every operation's agents,
     and, when shorter, does each agent's operations in the orders asked for."""
     model = replace(model, objectives=(Makespan(),))
-    s = solve(model, SolveParams(time_limit=2), explain=False)
+    s = solve(model, SolveParams(effort=2), explain=False)
     assume(s.status.has_solution and s.operations)
     agent = data.draw(st.sampled_from(sorted({a for o in s.operations for a in o.agents})))
     kind = data.draw(st.sampled_from(sorted({o.kind for o in model.operations})))
     end = data.draw(st.floats(0, s.makespan or 0.0))
     order = deferred(model, s, agent, kind, end, data.draw(st.integers(1, 3)))
     asked = {agent: order if order is not None else _order(s, agent)}
-    new = retime(model, s, asked, SolveParams(time_limit=2))
+    new = retime(model, s, asked, SolveParams(effort=2))
     assert not validate(model, new)
     assert new.makespan is not None and s.makespan is not None
     assert new.makespan <= s.makespan + 1e-9

@@ -419,14 +419,14 @@ def test_a_precedence_cycle_is_infeasible_and_named(solve_valid: Solve) -> None:
 
 
 def test_no_solution_within_a_tiny_budget_is_a_timeout() -> None:
-    schedule = solve(random_jobshop(7), SolveParams(time_limit=1e-9))
+    schedule = solve(random_jobshop(7), SolveParams(effort=1e-9))
     assert schedule.status is SolveStatus.TIMEOUT
     assert schedule.makespan is None and schedule.gap is None
     assert schedule.lower_bound > 0
 
 
 def test_a_short_budget_gives_a_feasible_schedule_with_its_gap(solve_valid: Solve) -> None:
-    schedule = solve_valid(random_jobshop(7), SolveParams(time_limit=0.05))
+    schedule = solve_valid(random_jobshop(7), SolveParams(effort=0.05))
     assert schedule.status is SolveStatus.FEASIBLE
     assert 0 < schedule.lower_bound < schedule.makespan
     assert schedule.gap == pytest.approx(
@@ -441,11 +441,11 @@ def test_the_lower_bound_includes_the_load_and_chain_bounds() -> None:
         tuple(op(f"s{i}", "human", 3) for i in range(5)),
         precedences=(Precedence("s0", "s1"),),
     )
-    assert solve(model, SolveParams(time_limit=1e-9)).lower_bound >= 7.5
+    assert solve(model, SolveParams(effort=1e-9)).lower_bound >= 7.5
 
 
 def test_output_is_json_without_nan() -> None:
-    schedule = solve(random_jobshop(7), SolveParams(time_limit=1e-9))
+    schedule = solve(random_jobshop(7), SolveParams(effort=1e-9))
     json.dumps(schedule.to_dict(), allow_nan=False)
 
 
@@ -456,7 +456,7 @@ def test_output_is_json_without_nan() -> None:
 def test_the_same_solve_twice_gives_the_same_bytes(workers: int) -> None:
     # Stopped by the budget, not by a proof: where it stops must not depend on the clock.
     model = random_jobshop(7)
-    first, second = (solve(model, SolveParams(time_limit=0.05, workers=workers)) for _ in range(2))
+    first, second = (solve(model, SolveParams(effort=0.05, workers=workers)) for _ in range(2))
     assert first.status is SolveStatus.FEASIBLE
     assert json.dumps(first.to_dict(timing=False)) == json.dumps(second.to_dict(timing=False))
 
@@ -468,8 +468,8 @@ def test_timing_is_left_out_on_request() -> None:
 
 
 def test_the_settings_used_are_reported(solve_valid: Solve) -> None:
-    schedule = solve_valid(ft06(), SolveParams(time_limit=2, workers=2, seed=5))
-    assert (schedule.time_limit, schedule.workers, schedule.seed) == (2, 2, 5)
+    schedule = solve_valid(ft06(), SolveParams(effort=2, workers=2, seed=5))
+    assert (schedule.effort, schedule.workers, schedule.seed) == (2, 2, 5)
 
 
 def test_a_non_deterministic_run_still_solves(solve_valid: Solve) -> None:
@@ -479,8 +479,8 @@ def test_a_non_deterministic_run_still_solves(solve_valid: Solve) -> None:
 @pytest.mark.parametrize(
     ("options", "message"),
     [
-        ({"time_limit": 0}, "time_limit"),
-        ({"time_limit": float("inf")}, "time_limit"),
+        ({"effort": 0}, "effort"),
+        ({"effort": float("inf")}, "effort"),
         ({"workers": 0}, "workers"),
         ({"workers": 1.5}, "workers"),
         ({"seed": -1}, "seed"),
@@ -599,11 +599,8 @@ def test_a_false_order_literal_gets_room_beyond_the_durations_regression(
 def test_a_bound_the_caller_knows_is_used_and_reported() -> None:
     model = SchedulingModel((ANN, BOB), (op("a", "ann", 2), op("b", "bob", 1)))
     # A budget too small to search: the bound comes from the model alone.
-    assert solve(model, SolveParams(time_limit=1e-9)).lower_bound == 2
-    assert (
-        solve(replace(model, known_lower_bound=2.5), SolveParams(time_limit=1e-9)).lower_bound
-        == 2.5
-    )
+    assert solve(model, SolveParams(effort=1e-9)).lower_bound == 2
+    assert solve(replace(model, known_lower_bound=2.5), SolveParams(effort=1e-9)).lower_bound == 2.5
 
 
 def test_guards_that_contradict_the_orders_are_named(solve_valid: Solve) -> None:

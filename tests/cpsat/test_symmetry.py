@@ -70,7 +70,7 @@ def test_start_order_is_checked_and_enforced() -> None:
     with pytest.raises(ModelError):
         replace(model, start_orders=(StartOrder("r0", "nope"),)).check()
     forced = replace(model, start_orders=(StartOrder("r1", "r0"),))
-    s = solve(forced, SolveParams(time_limit=5))
+    s = solve(forced, SolveParams(effort=5))
     assert s.status is SolveStatus.OPTIMAL
     assert validate(forced, s) == []
     start = {op.id: op.start for op in s.operations}
@@ -89,9 +89,9 @@ def test_breaking_symmetries_keeps_the_optimum(pairs: list[tuple[int, int]]) -> 
     for i, j in itertools.combinations(range(len(pairs)), 2):
         if pairs[i] == pairs[j] and is_symmetry(model, _swap(i, j)):
             orders.append(StartOrder(f"r{i}", f"r{j}"))
-    plain = solve(model, SolveParams(time_limit=5))
+    plain = solve(model, SolveParams(effort=5))
     broken = replace(model, start_orders=tuple(orders))
-    s = solve(broken, SolveParams(time_limit=5))
+    s = solve(broken, SolveParams(effort=5))
     assert plain.status is s.status is SolveStatus.OPTIMAL
     assert s.makespan == plain.makespan
     assert validate(broken, s) == []
@@ -105,9 +105,7 @@ def test_idle_before_is_the_idle_time_before_that_much_work_is_done() -> None:
     schedule has: the objective is the idle itself."""
     model = _jobs([(2, 3), (1, 5)])
     for seconds, expected in ((0, 0.0), (2, 1.0), (3, 1.0), (8, 1.0)):
-        s = solve(
-            replace(model, objectives=(IdleBefore("ann", seconds),)), SolveParams(time_limit=5)
-        )
+        s = solve(replace(model, objectives=(IdleBefore("ann", seconds),)), SolveParams(effort=5))
         assert s.status is SolveStatus.OPTIMAL
         assert s.objectives[0].value == s.objectives[0].bound == expected
     with pytest.raises(ModelError, match="no agent named"):

@@ -77,7 +77,7 @@ def test_a_flat_is_joined_at_its_spot_then_moves_once() -> None:
     order = plan_order(task, design, om)
     assert order.status == "optimal" and "B" not in order.order
     anchored = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
-    s = solve(anchored.model, SolveParams(time_limit=10))
+    s = solve(anchored.model, SolveParams(effort=10))
     assert s.status.has_solution and not validate(anchored.model, s)
     at = {op.id: op for op in s.operations}
     moves = [i for i in anchored.info if i.kind == "move" and i.id in at]
@@ -125,7 +125,7 @@ def test_the_human_side_bound_is_sound_with_flats(index: int) -> None:
     recipe = recipes[index]
     order = plan_order(task, design, build_operations(task, design, SCENE, recipe))
     om = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
-    s = solve(om.model, SolveParams(time_limit=20))
+    s = solve(om.model, SolveParams(effort=20))
     assert s.status == SolveStatus.OPTIMAL
     assert 0 < human_idle_bound(om) <= s.makespan + 1e-9
     # the tiny flat is robot-bound: the robots' load is the sharper bound, and sound
@@ -136,7 +136,7 @@ def test_the_console_has_a_plan() -> None:
     """The console's recipe is chosen inside CP-SAT in seconds; its plan keeps the
     validator and places each flat with one move."""
     task, design = load("console")
-    ranking = rank(task, design, SCENE, SolveParams(time_limit=10), top=1)
+    ranking = rank(task, design, SCENE, SolveParams(effort=10), top=1)
     assert ranking.method == "choose" and len(ranking.plans) == 1, ranking.reason
     plan = ranking.plans[0]
     s = plan.schedule
@@ -153,15 +153,13 @@ def test_schedule_by_order() -> None:
     task, design = load("tiny/flat")
     hosts = {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "A", "E2": "A"}
     om, s = schedule_by_order(
-        task, design, SCENE, build_recipe(design, hosts), SolveParams(time_limit=4)
+        task, design, SCENE, build_recipe(design, hosts), SolveParams(effort=4)
     )
     assert s.status.has_solution and not validate(om.model, s)
     assert 0 < s.lower_bound <= s.makespan
     hosts.update(E1="D_n", E2="D_s")
     assert (
-        schedule_by_order(
-            task, design, SCENE, build_recipe(design, hosts), SolveParams(time_limit=4)
-        )
+        schedule_by_order(task, design, SCENE, build_recipe(design, hosts), SolveParams(effort=4))
         is None
     )
 
@@ -174,10 +172,10 @@ def test_schedule_a_console_recipe_from_the_cli(capsys: pytest.CaptureFixture[st
 
     task, design = load("console")
     base = build_operations(task, design, SCENE)
-    order = plan_order(task, design, base, timeout=30, conflicts=15_000)
+    order = plan_order(task, design, base, conflicts=15_000)
     hosts = ",".join(f"{b}={h}" for b, h in order.hosts)
     path = str(ROOT / "tasks" / "console.yaml")
-    assert main(["schedule", path, "--recipe", hosts, "--time-limit", "6", "-q"]) == 0
+    assert main(["schedule", path, "--recipe", hosts, "--effort", "6", "-q"]) == 0
     assert "feasible" in capsys.readouterr().out
     assert main(["schedule", path, "--recipe", "r0f01c9b598", "-q"]) == 2
     assert "too many to find" in capsys.readouterr().err

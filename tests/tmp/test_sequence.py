@@ -173,7 +173,7 @@ def test_ordered_schedule_and_hint() -> None:
     order = plan_order(task, design, base)
     recipe = build_recipe(design, dict(order.hosts))
     ordered = _ordered(task, design, recipe, order.order)
-    s = solve(ordered.model, SolveParams(time_limit=1))
+    s = solve(ordered.model, SolveParams(effort=1))
     assert s.status.has_solution and not validate(ordered.model, s)
     assert s.choice("anchor") == order.anchor
     moves = [op.id for op in sorted(s.operations, key=lambda o: o.start) if op.kind == "move"]
@@ -192,7 +192,7 @@ def test_greedy_and_better_orders(name: str) -> None:
     task, design = load(name)
     if name == "console":
         task = replace(task, layout=None)
-    order = plan_order(task, design, build_operations(task, design, SCENE), timeout=2)
+    order = plan_order(task, design, build_operations(task, design, SCENE), conflicts=15_000)
     assert order.status in ("optimal", "found")
     recipe = build_recipe(design, dict(order.hosts))
     anchored = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
@@ -223,7 +223,7 @@ def test_console_orders_with_flats() -> None:
         "P_bottom_mid": {"P_bottom_left", "P_bottom_mid", "P_bottom_right"},
         "P_top_mid": {"P_top_left", "P_top_mid", "P_top_right"},
     }
-    order = plan_order(task, design, base, timeout=10)
+    order = plan_order(task, design, base, conflicts=50_000)
     assert order.status in ("optimal", "found") and len(order.order) == 28
     recipe = build_recipe(design, dict(order.hosts))
     om = build_operations(task, design, SCENE, recipe)
@@ -240,14 +240,14 @@ def test_rank_console_says_why_at_once(tmp_path: Path) -> None:
         ':- host(X,I), bracket(X,"S180"), not component(I,"dowel_6in").\n'
         ':- host(X,I), bracket(X,"T180"), not component(I,"dowel_6in").\n'
     )
-    ranking = rank(task, design, SCENE, SolveParams(time_limit=30), top=1, rules=[rule])
+    ranking = rank(task, design, SCENE, SolveParams(effort=30), top=1, rules=[rule])
     assert not ranking.plans and ranking.method == "choose"
     assert "cannot be joined at its spot" in ranking.reason and ranking.scheduled == 0
 
 
 def test_rank_choose_on_the_table() -> None:
     task, design = load("table")
-    ranking = rank(task, design, SCENE, SolveParams(time_limit=2), top=2, method="choose")
+    ranking = rank(task, design, SCENE, SolveParams(effort=2), top=2, method="choose")
     assert len(ranking.plans) == 2 and ranking.plans[0].strategy != ranking.plans[1].strategy
     for plan in ranking.plans:
         s = plan.schedule
@@ -261,8 +261,8 @@ def test_a_conflict_budget_makes_the_order_reproducible() -> None:
     clingo's conflicts rather than the clock, the order found is the same each time."""
     task, design = load("console")
     base = build_operations(task, design, SCENE)
-    first = plan_order(task, design, base, timeout=60, conflicts=15_000)
-    again = plan_order(task, design, base, timeout=60, conflicts=15_000)
+    first = plan_order(task, design, base, conflicts=15_000)
+    again = plan_order(task, design, base, conflicts=15_000)
     assert first.status == "found" and first == again
 
 
@@ -272,10 +272,10 @@ def test_the_anchor_sweep_keeps_the_best_greedy_anchor(name: str) -> None:
     clingo order schedules better greedily (each anchor redone here with the sweep's
     budgets: clingo's conflicts, the default priorities and SWEEP_TRIES random ones)."""
     task, design = load(name)
-    order = plan_order(task, design, build_operations(task, design, SCENE), timeout=10)
+    order = plan_order(task, design, build_operations(task, design, SCENE), conflicts=50_000)
     recipe = build_recipe(design, dict(order.hosts))
     om, found, swept, spent = best_anchor(
-        task, design, SCENE, recipe, order, Budget(10.0, 0.0), tries=1000, seed=0, deadline=math.inf
+        task, design, SCENE, recipe, order, Budget(10.0), tries=1000, params=SolveParams()
     )
     assert om.options("anchor") == (found.anchor,) and is_order(om, found.order)
     assert swept is not None and not validate(in_order(om, found.order).model, swept)
@@ -286,7 +286,7 @@ def test_the_anchor_sweep_keeps_the_best_greedy_anchor(name: str) -> None:
         anchored = build_operations(task, design, SCENE, recipe, anchors=(anchor,))
         o = order
         if anchor != order.anchor:
-            o = plan_order(task, design, anchored, timeout=10, conflicts=conflicts)
+            o = plan_order(task, design, anchored, conflicts=conflicts)
             if o.status not in ("optimal", "found"):
                 return math.inf
         model = in_order(anchored, o.order)

@@ -102,11 +102,11 @@ def test_human_idle_bound_is_sound(name: str) -> None:
     design = derive_designs(task).designs[0]
     for recipe in enumerate_recipes(task, design, limit=0).recipes:
         om = build_operations(task, design, load_scene(), recipe)
-        plain = solve(om.model, SolveParams(time_limit=20))
+        plain = solve(om.model, SolveParams(effort=20))
         assert str(plain.status) == "optimal"
         bound = human_idle_bound(om)
         assert bound <= plain.makespan + 1e-9
-        hinted = solve(replace(om.model, known_lower_bound=bound), SolveParams(time_limit=20))
+        hinted = solve(replace(om.model, known_lower_bound=bound), SolveParams(effort=20))
         assert hinted.makespan == plain.makespan and not validate(om.model, hinted)
 
 
@@ -119,7 +119,7 @@ def test_ramp_up_bound_is_sound() -> None:
     for recipe in enumerate_recipes(task, design, limit=0).recipes:
         for element in recipe.elements:
             om = build_operations(task, design, load_scene(), recipe, anchors=(element.id,))
-            plain = solve(om.model, SolveParams(time_limit=20), explain=False)
+            plain = solve(om.model, SolveParams(effort=20), explain=False)
             if plain.makespan is None:
                 continue
             assert str(plain.status) == "optimal"
@@ -141,14 +141,14 @@ def test_branch_and_bound_ranking_equals_scheduling_every_recipe() -> None:
     best: dict[str, float] = {}
     for recipe in enumerate_recipes(task, design, limit=0).recipes:
         result = schedule_one(
-            task, design, scene, recipe, SolveParams(time_limit=10, workers=1, seed=0)
+            task, design, scene, recipe, SolveParams(effort=10, workers=1, seed=0)
         )
         assert result is not None
         s = result[1]
         if s.makespan is not None:
             assert str(s.status) == "optimal"
             best[recipe.strategy] = min(best.get(recipe.strategy, s.makespan), s.makespan)
-    ranking = rank(task, design, scene, SolveParams(time_limit=10), top=2)
+    ranking = rank(task, design, scene, SolveParams(effort=10), top=2)
     assert ranking.proven and ranking.method == "enumerate"
     assert [p.makespan for p in ranking.plans] == sorted(best.values())[:2]
     assert all(best[p.strategy] == p.makespan for p in ranking.plans)
@@ -174,7 +174,18 @@ def test_a_ranking_cut_short_says_so(capsys: pytest.CaptureFixture[str]) -> None
     no plan, the reason names the limit that stopped the search rather than calling
     every recipe infeasible: exit 1."""
     chair = str(ROOT / "tasks" / "chair.yaml")
-    assert main(["solve", chair, "--time-limit", "1", "--max-recipes", "1", "-q"]) == 1
+    assert main(["solve", chair, "--effort", "1", "--max-recipes", "1", "-q"]) == 1
     out = capsys.readouterr().out
     assert "no plan: no schedule found" in out and "323 not scheduled within --max-recipes" in out
     assert "every one is infeasible" not in out
+
+
+def test_a_ranking_the_time_limit_cut_says_so(capsys: pytest.CaptureFixture[str]) -> None:
+    """A time limit that comes before any plan: exit 1, the status line and
+    plans.json say the search was cut, and why there is no plan."""
+    chair = str(ROOT / "tasks" / "chair.yaml")
+    assert main(["solve", chair, "--time-limit", "0.5", "--json", "-q"]) == 1
+    captured = capsys.readouterr()
+    doc = json.loads(captured.out)
+    assert doc["cut"] is True and doc["plans"] == [] and "time limit" in doc["reason"]
+    assert "--time-limit 0.5 s cut the search" in captured.err

@@ -87,8 +87,8 @@ def test_breaking_symmetries_keeps_the_optimum() -> None:
     group = symmetry_group(DESIGN, recipe, om, "D_3")
     assert len(group) > 1
     broken = replace(om.model, start_orders=start_orders(DESIGN, om, group))
-    a = solve(om.model, SolveParams(time_limit=10), explain=False)
-    b = solve(broken, SolveParams(time_limit=10), explain=False)
+    a = solve(om.model, SolveParams(effort=10), explain=False)
+    b = solve(broken, SolveParams(effort=10), explain=False)
     assert a.status is b.status is SolveStatus.OPTIMAL
     assert a.makespan == b.makespan
     assert validate(broken, b) == []
