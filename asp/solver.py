@@ -97,7 +97,7 @@ class Optimum:
 
     model: tuple[Atom, ...] | None  # the best model found; None when there is none
     cost: tuple[int, ...]
-    satisfiable: bool | None  # None: not known when the time limit struck
+    satisfiable: bool | None  # None: not known when the budget or the deadline struck
     proven: bool  # the model is optimal, or no model exists
     core: tuple[Atom, ...]  # failed assumptions when unsatisfiable
 

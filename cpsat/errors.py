@@ -16,4 +16,4 @@ class ModelError(CpsatError, ValueError):
 
 
 class ParameterError(CpsatError, ValueError):
-    """A solve parameter is out of range: the time limit, the number of workers, the seed."""
+    """A solve parameter is out of range: the effort, the deadline, the number of workers, the seed."""

@@ -43,11 +43,11 @@ GROWTH = 1.5
 """float: How much wider the windows of the next sweep are, after a sweep without gain."""
 
 SECONDS_PER_OP = 0.2
-"""float: The time limit of one window's solve, per operation the window holds on
+"""float: The effort of one window's solve, per operation the window holds on
 average (at least MIN_WINDOW_SECONDS)."""
 
 MIN_WINDOW_SECONDS = 1.0
-"""float: The least time limit of one window's solve; less is left: the search ends."""
+"""float: The least effort of one window's solve; less is left: the search ends."""
 
 SOLVE_SECONDS_PER_OP = 0.001
 """float: What a window or a re-timing costs of the budget beyond its deterministic
@@ -57,7 +57,7 @@ nothing); charging by the model's size keeps the budget near the clock, and
 reproducible."""
 
 RETIME_SECONDS = 2.0
-"""float: The time limit of one deferral's :func:`cpsat.retime`, which looks only for
+"""float: The effort of one deferral's :func:`cpsat.retime`, which looks only for
 a shorter schedule with every agent's order fixed (a small search)."""
 
 DEFER_COUNTS = (1, 2, 3, 4, 6, 8, 11, 16, 23, 32)

@@ -20,11 +20,11 @@ class SolveStatus(StrEnum):
     OPTIMAL = "optimal"
     """A schedule, proven optimal for every objective in turn."""
     FEASIBLE = "feasible"
-    """A schedule, not proven optimal within the time limit."""
+    """A schedule, not proven optimal within the effort (or the deadline)."""
     INFEASIBLE = "infeasible"
     """Proven to have no schedule; :attr:`Schedule.conflict` names a cause."""
     TIMEOUT = "timeout"
-    """No schedule found, and none ruled out, within the time limit."""
+    """No schedule found, and none ruled out, within the effort (or the deadline)."""
 
     @property
     def has_solution(self) -> bool:

@@ -74,7 +74,7 @@ from cpsat.time import to_seconds, to_ticks
 _LOG = logging.getLogger(__name__)
 
 DETERMINISTIC_UNITS_PER_SECOND = 0.3
-"""float: Deterministic time units per second of time limit, in deterministic runs."""
+"""float: Deterministic time units per second of effort, in deterministic runs."""
 
 _BOUND_TOLERANCE = 1e-6
 """float: Slack when rounding CP-SAT's float objective bound up to an integer."""
@@ -435,7 +435,7 @@ class _Budget:
 def _solver(
     budget: _Budget, workers: int, seed: int, log: bool, *, interleave: bool
 ) -> cp_model.CpSolver:
-    """A CP-SAT solver with the time limit, the workers and the seed always set.
+    """A CP-SAT solver with the budget, the workers and the seed always set.
 
     ``interleave`` asks for the deterministic portfolio when runs are deterministic.
     """

@@ -60,14 +60,15 @@ def schedule_one(
     Each anchor gives a smaller model with its own proven bound (tmp.bounds.recipe_bound);
     anchors are solved from the lowest bound up, each with the whole ``params`` (twice
     when the symmetry-broken second solve runs; clingo's search for the anchor's
-    placement order gets :func:`tmp.budget.order_conflicts` of its ``effort``), skipping an anchor whose model is the
-    mirror image of one solved (tmp.symmetry.mirror),
-    and one whose bound is no better than the best makespan found, or than ``cutoff``
-    (a makespan the caller already has elsewhere), is pruned. The result is optimal
-    when every anchor was solved to optimality (or proven infeasible) or pruned; its
-    bound is the least of what was proven per anchor. None when ``cutoff`` pruned
-    every anchor: no schedule of this recipe beats it. Without ``explain``, a recipe with
-    no schedule is not explained (the ranking does not need to know why).
+    placement order gets :func:`tmp.budget.order_conflicts` of its ``effort``),
+    skipping an anchor whose model is the mirror image of one solved
+    (tmp.symmetry.mirror); one whose bound is no better than the best makespan found,
+    or than ``cutoff`` (a makespan the caller already has elsewhere), is pruned. The
+    result is optimal when every anchor was solved to optimality (or proven
+    infeasible) or pruned; its bound is the least of what was proven per anchor. None
+    when ``cutoff`` pruned every anchor: no schedule of this recipe beats it. Without
+    ``explain``, a recipe with no schedule is not explained (the ranking does not need
+    to know why).
     """
     elements = anchors(design, recipe)
     models = {

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 ORDER_SHARE = 0.1
-"""float: The share of a plan's time limit for the placement order search."""
+"""float: The share of a plan's effort for the placement order search."""
 
 ORDER_CONFLICTS_PER_SECOND = 20_000
 """int: clingo's conflicts per second of that share: the order search stops at this

@@ -198,8 +198,9 @@ def best_anchor(
     the console) and says nothing of how well the robot's moves and the human's work
     interleave; a schedule does. Each anchor's order search has an equal part of one
     order search's conflict budget. Once one anchor has a schedule, the sweep stops at
-    ``params.deadline``, keeping what it has; the seed is ``params.seed``. Returns the anchored model, its order, its best greedy
-    schedule (None if none) and the greedy schedules spent.
+    ``params.deadline``, keeping what it has; the seed is ``params.seed``. Returns the
+    anchored model, its order, its best greedy schedule (None if none) and the greedy
+    schedules spent.
     """
     elements = sorted(anchors(design, recipe), key=lambda a: (a != order.anchor, a))
     conflicts = max(1, budget.conflicts() // len(elements))

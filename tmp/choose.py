@@ -287,7 +287,8 @@ def _spread(
     """The best and worst makespan of ``sample`` random recipes (``params.seed``), each
     scheduled on its own (:func:`tmp.best_schedule.schedule_one`) when the rules allow
     it and clingo does not prove it has no placement order within the order share's
-    conflicts; None if none has a schedule. Returns it with a note of what it is over and the schedules solved."""
+    conflicts; None if none has a schedule. Returns it with a note of what it is over
+    and the schedules solved."""
     rng = random.Random(params.seed)
     makespans = []
     unordered = 0

@@ -10,7 +10,7 @@ Two ways, chosen by the number of recipes (``docs/outputs.md``):
   the hosts, the anchor and the placement order, the recipe is scheduled from that
   order (:mod:`tmp.by_order`), then CP-SAT solves the model with the hosts as
   choices, hinted with that schedule, for a better plan and a bound over every recipe;
-  the plan's time limit is shared by these searches (:mod:`tmp.budget`).
+  the plan's effort is shared by these searches (:mod:`tmp.budget`).
 
 The result is a :class:`tmp.ranked.Ranking`.
 """

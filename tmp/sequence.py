@@ -120,7 +120,7 @@ def why_no_order(om: OperationsModel, order: Order) -> str:
     example = next(
         (r.reason for r in om.mating if r.element in core and core.issuperset(r.neighbours)), ""
     )
-    shrunk = "" if order.core_minimal else " (not shrunk to a minimum within the time limit)"
+    shrunk = "" if order.core_minimal else " (not shrunk to a minimum within the effort)"
     head = (
         "no recipe has a placement order: whatever the hosts and the anchor"
         if any(len(hs) > 1 for _b, hs in om.candidates)
@@ -186,9 +186,9 @@ def best_order(
     the order and schedules it greedily with random priorities (:func:`greedy_for`
     with ``rng``); a valid order or schedule that is no longer replaces the current
     one. ``tries`` steps are scheduled, with ``random.Random(seed)``, or fewer when
-    ``deadline`` (the wall-clock cap, :attr:`cpsat.SolveParams.deadline`) comes first. The climb starts from ``start``, a
-    schedule of ``order`` already in hand, else from the greedy schedule with the
-    default priorities. Returns the order, its model and its best greedy schedule (None
+    ``deadline`` (the wall-clock cap, :attr:`cpsat.SolveParams.deadline`) comes
+    first. The climb starts from ``start``, a schedule of ``order`` already in hand,
+    else from the greedy schedule with the default priorities. Returns the order, its model and its best greedy schedule (None
     when the greedy scheme gets stuck).
     """
     rng = random.Random(seed)
