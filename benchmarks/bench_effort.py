@@ -9,8 +9,9 @@ one line per run:
 - ``efforts``: the table at each named effort: the wall time, the best plans' makespans
   and statuses, and whether the ranking is proven.
 - ``cap``: the shelf with ``--time-limit`` 2 and 10 (its default effort takes many
-  minutes): the wall time from the start of the command, the time it took to read the
-  inputs (the first progress line after the design), whether it was cut and the plans.
+  minutes): the wall time of the process (Python's start and imports included), when
+  the inputs were read (the first progress line after the design) and the last line
+  (the files written), on the command's own clock, whether it was cut and the plans.
 - ``interrupt``: Ctrl-C into a console solve at three moments (the placement order,
   the greedy and local searches, CP-SAT): the seconds until it exited, the exit
   status, and whether ``--out`` still holds the earlier set, byte for byte, and no
@@ -65,10 +66,11 @@ def cap(limits: list[float]) -> None:
             args = ["tasks/shelf.yaml", "--time-limit", f"{limit:g}", "--out", out]
             wall, code, err = _solve(args)
             doc = json.loads((Path(out) / "plans.json").read_text())
-        stamps = [line for line in err.splitlines() if line.startswith("[")]
-        read = float(stamps[0][1:].split("s]")[0]) if stamps else 0.0
+        stamps = [float(x[1:].split("s]")[0]) for x in err.splitlines() if x.startswith("[")]
+        read, last = (stamps[0], stamps[-1]) if stamps else (0.0, 0.0)
         print(
-            f"shelf --time-limit {limit:g}: {wall:.1f} s in all (inputs read by {read:.1f} s), "
+            f"shelf --time-limit {limit:g}: {wall:.1f} s in all, the inputs read by {read:.1f} s "
+            f"and the last line at {last:.1f} s after the command began, "
             f"exit {code}, cut {doc['cut']}, plans {_plans(doc)}; {doc['reason'] or 'ok'}",
             flush=True,
         )
@@ -79,7 +81,9 @@ def interrupt(moments: list[float]) -> None:
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / "out"
             earlier = [*CLI, "solve", "tasks/table.yaml", "--effort", "1", "--top", "1"]
-            subprocess.run([*earlier, "--out", str(out), "-q"], cwd=ROOT, check=True)
+            subprocess.run(
+                [*earlier, "--out", str(out), "-q"], cwd=ROOT, check=True, capture_output=True
+            )
             before = {p.name: p.read_bytes() for p in out.iterdir()}
             code = DEFAULT_HANDLER + (
                 "import sys\nfrom tmp.cli import main\n"
@@ -96,7 +100,7 @@ def interrupt(moments: list[float]) -> None:
             stage = [line for line in err.splitlines() if line.startswith("[")]
             after = {p.name: p.read_bytes() for p in out.iterdir()}
         print(
-            f"console, Ctrl-C at {moment:g} s ({stage[-1][12:80] if stage else 'start'}...): "
+            f"console, Ctrl-C at {moment:g} s ({stage[-1][11:80] if stage else 'start'}...): "
             f"exit {child.returncode} after {stopped:.2f} s, last line "
             f"{err.splitlines()[-1]!r}, earlier set intact {after == before}",
             flush=True,
