@@ -8,7 +8,7 @@ A move is planned as the default cell does it (``fixtures_hold: false``: the mov
 the insertion pose with the gripper closed, its retreat follows) with the element's
 first neighbour standing in the object; the picture shows the move and its retreat.
 A transfer takes the body from storage onto the spot's cradle. The operation is
-planned exactly as ``bench_motion.py`` plans it. Exit 1 when it is impossible (the
+planned exactly as ``coassembly motion`` plans it. Exit 1 when it is impossible (the
 reason on stderr).
 """
 
@@ -25,16 +25,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_motion import default_recipe, element_neighbours  # noqa: E402
-
 from tmp.io import atomic_write  # noqa: E402
 from tmp.motion.cell import load_workcell  # noqa: E402
 from tmp.motion.layout import object_geometry  # noqa: E402
 from tmp.motion.render import SEGMENT_COLORS, Camera, decorate, render, trace_path  # noqa: E402
 from tmp.motion.requests import Cell  # noqa: E402
 from tmp.motion.sim import Simulation  # noqa: E402
-from tmp.pipeline import load_design  # noqa: E402
+from tmp.motion.survey import element_neighbours  # noqa: E402
+from tmp.pipeline import default_recipe, load_design  # noqa: E402
 from tmp.scene import DEFAULT_SCENE, load_scene  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
@@ -63,7 +61,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     scene = load_scene(DEFAULT_SCENE)
     cell = load_workcell(scene)
     task, design = load_design(path)
-    recipe, _om = default_recipe(task, design, scene)
+    recipe = default_recipe(task, design, scene)
     geo = object_geometry(task, design)
     with Simulation(cell) as sim:
         world = Cell(sim, geo, recipe)

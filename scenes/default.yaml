@@ -51,6 +51,7 @@ workcell:
     pose: {xyz: [0.62, 0.0, 0.75], rpy: [0, 0, 0]}
     upside_down: true                               # the table is built on its top
     pedestal: [0.09, 0.06, 0.08]                    # holds the anchor; smaller than a 6x8 panel
+    fixture: resting_panel                          # the anchor: a panel lying on the pedestal (or any)
     zone: [0.36, 0.32, 0.55]
     bracket_bay: {offset: [0.0, -0.13], pitch: 0.065, count: 4}
   collaborative_region: {table: workstation, height: 1.0}   # collaborative_tcp_speed applies inside

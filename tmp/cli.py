@@ -66,7 +66,8 @@ def _parser() -> _Parser:
         description="Declarative task-and-motion planning for human-robot assembly.",
     )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for add in (_add_check, _add_recipes, _add_graph, _add_plans, _add_schedule, _add_solve):
+    adders = (_add_check, _add_recipes, _add_graph, _add_plans, _add_schedule, _add_solve)
+    for add in (*adders, _add_motion):
         add(sub, common)
     return p
 
@@ -75,6 +76,7 @@ def _add_check(sub, common: _Parser) -> None:
     """``coassembly check TASK...``."""
     c = sub.add_parser("check", parents=[common], help="validate task files and summarise them")
     c.add_argument("tasks", nargs="+", metavar="TASK")
+    c.add_argument("--scene", metavar="FILE", help="for the anchors (default: the default cell)")
     c.set_defaults(run=_cmd_check)
 
 
@@ -204,6 +206,34 @@ def _add_solve(sub, common: _Parser) -> None:
     v.set_defaults(run=_cmd_solve)
 
 
+def _add_motion(sub, common: _Parser) -> None:
+    """``coassembly motion TASK``."""
+    m = sub.add_parser(
+        "motion",
+        parents=[common],
+        help="plan, certify and time every robot operation of a recipe in simulation",
+    )
+    m.add_argument("task", metavar="TASK")
+    which = m.add_mutually_exclusive_group()
+    which.add_argument(
+        "--recipe",
+        metavar="ID",
+        help="a recipe id, or hosts BRACKET=HOST,... (default: the first that has a schedule)",
+    )
+    which.add_argument("--all-recipes", action="store_true", help="every recipe of the task")
+    m.add_argument("--scene", metavar="FILE")
+    m.add_argument("--json", action="store_true", help="one JSON document on stdout")
+    m.add_argument(
+        "--samples",
+        type=_positive_float,
+        default=None,
+        metavar="HZ",
+        help="with --json, each trajectory sampled at HZ (default: none, to keep it small)",
+    )
+    m.add_argument("--design", type=_positive, default=None, metavar="N")
+    m.set_defaults(run=_cmd_motion)
+
+
 def _add_effort(parser: _Parser) -> None:
     """``--effort`` and ``--time-limit``: what decides the result, and the cap that cuts."""
     parser.add_argument(
@@ -280,13 +310,36 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _cmd_check(args: argparse.Namespace, progress: Progress) -> int:
     from asp.task import load_task
+    from tmp.pipeline import load_scene_or_default
 
+    scene = load_scene_or_default(args.scene)
     for path in args.tasks:
         task = load_task(path)
         for w in task.warnings:
             progress.warn(w)
         print(_summary(task))
+        print(f"  anchors      {_anchors_line(task, scene)}")
     return EXIT_OK
+
+
+def _anchors_line(task: Any, scene: Any) -> str:
+    """The elements the object area's fixture can hold as the anchor, in words."""
+    from asp.design import derive_designs
+    from tmp.errors import MotionError
+    from tmp.motion.anchors import anchor_report
+    from tmp.motion.cell import load_workcell
+
+    designs = derive_designs(task)
+    if len(designs.designs) != 1:
+        return "not known: the task has no single design"
+    try:
+        report = anchor_report(task, designs.designs[0], load_workcell(scene))
+    except MotionError as exc:
+        return f"not known: {exc}"
+    fixture = f"(the object area's fixture holds: {report.fixture})"
+    if report.anchors:
+        return f"{', '.join(report.anchors)} {fixture}"
+    return f"none {fixture}: the object cannot be built in this cell"
 
 
 def _summary(task: Any) -> str:
@@ -682,6 +735,58 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
     else:
         _print_ranking(ranking)
     return EXIT_OK if ranking.plans else EXIT_UNSOLVED
+
+
+def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
+    from asp.recipes import enumerate_recipes
+    from tmp.motion.anchors import anchor_report
+    from tmp.motion.cell import load_workcell
+    from tmp.motion.survey import survey, survey_document, survey_table, why_not_carried_out
+    from tmp.pipeline import (
+        NoDesign,
+        default_recipe,
+        find_recipe,
+        load_design,
+        load_scene_or_default,
+    )
+
+    scene = load_scene_or_default(args.scene)
+    try:
+        task, design = load_design(args.task, args.design, progress=progress.say)
+        for w in task.warnings:
+            progress.warn(w)
+        if args.all_recipes:
+            recipes = list(enumerate_recipes(task, design, limit=0).recipes)
+        elif args.recipe:
+            recipes = [find_recipe(task, design, args.recipe)]
+        else:
+            recipes = [default_recipe(task, design, scene)]
+    except NoDesign as exc:
+        print(f"{args.task}: {exc}")
+        return EXIT_UNSOLVED
+    report = anchor_report(task, design, load_workcell(scene))
+    docs, blocked = [], []
+    for k, recipe in enumerate(recipes, 1):
+        progress.say(f"{task.name}: recipe {recipe.id} ({k} of {len(recipes)}): planning")
+        s = survey(task, design, scene, recipe, progress=progress.say)
+        doc = survey_document(s, args.samples if args.json else None)
+        doc["anchors"] = report.to_json()
+        doc["carried_out"] = not (why := why_not_carried_out(s, report.anchors))
+        doc["reason"] = why
+        docs.append(doc)
+        if why:
+            blocked.append(f"recipe {recipe.id}: {why}")
+    if args.json:
+        print(dumps_json(docs[0] if len(docs) == 1 else {"recipes": docs}), end="")
+    else:
+        for doc in docs:
+            print(survey_table(doc))
+            print(
+                f"  {'carried out' if doc['carried_out'] else 'not carried out: ' + doc['reason']}"
+            )
+    for line in blocked:
+        progress.warn(line)
+    return EXIT_UNSOLVED if len(blocked) == len(docs) else EXIT_OK
 
 
 def _print_ranking(ranking: Any) -> None:

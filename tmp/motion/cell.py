@@ -36,6 +36,7 @@ from tmp.scene import DEFAULT_SCENE, Scene, load_scene
 
 REPO = Path(__file__).resolve().parents[2]
 SECTION_ORDER = ("bracket", "dowel", "panel")
+FIXTURES = ("resting_panel", "any")  # what the object area's pedestal can hold
 
 
 @dataclass(frozen=True)
@@ -184,13 +185,19 @@ class BuildSpotPlace:
 
 @dataclass(frozen=True)
 class ObjectArea:
-    """Where the object grows: a pedestal that holds the anchor; maybe built upside down."""
+    """Where the object grows: a pedestal that holds the anchor; maybe built upside down.
+
+    ``fixture`` says which elements the pedestal can hold as the anchor:
+    ``resting_panel`` (a panel whose face lies in the plane the object rests on and
+    covers the pedestal's top, :mod:`tmp.motion.anchors`) or ``any``.
+    """
 
     pose: Pose  # world_from_area, on the table top at the object's centre
     upside_down: bool
     pedestal: tuple[float, float, float]
     zone: tuple[float, float, float]
     bracket_bay: BracketBay
+    fixture: str = "resting_panel"  # one of FIXTURES
 
 
 @dataclass(frozen=True)
@@ -588,7 +595,10 @@ def _object_area(r: _Reader, d: Mapping[str, Any]) -> ObjectArea:
     pedestal = r.vec3(r.get(d, "pedestal", f), f"{f}.pedestal", positive=True)
     zone = r.vec3(r.get(d, "zone", f), f"{f}.zone", positive=True)
     bay = _bay(r, r.get(d, "bracket_bay", f), f"{f}.bracket_bay")
-    return ObjectArea(pose, upside, pedestal, zone, bay)
+    fixture = d.get("fixture", FIXTURES[0])
+    if fixture not in FIXTURES:
+        raise r.fail(f"{f}.fixture", f"expected {' or '.join(FIXTURES)}, found {fixture!r}")
+    return ObjectArea(pose, upside, pedestal, zone, bay, str(fixture))
 
 
 def _collaborative(r: _Reader, d: Mapping[str, Any], tables: Sequence[Table]) -> Zone:

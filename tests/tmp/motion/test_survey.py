@@ -1,0 +1,103 @@
+"""``coassembly motion``: every robot operation of a recipe, and whether the recipe can
+be carried out in the cell (tmp.motion.survey)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tmp.cli import main
+from tmp.motion.cell import load_workcell
+from tmp.motion.results import MotionKey, MotionResult, MotionStatus
+from tmp.motion.survey import Survey, why_not_carried_out
+
+ROOT = Path(__file__).resolve().parents[3]
+SPOTS = ("spot_1", "spot_2")
+
+
+def _result(kind: str, part: str, spot: str, ok: bool) -> MotionResult:
+    status = MotionStatus.OK if ok else MotionStatus.IMPOSSIBLE
+    return MotionResult(MotionKey(kind, part, None, spot), status, "" if ok else "out of reach")
+
+
+def _survey(broken: set[tuple[str, str, str]]) -> Survey:
+    """A table-like survey of two elements: the top P hosting T1, the leg D_1 hosting
+    F1, each operation ok unless ``broken`` names it (kind, part, spot)."""
+    hosted = (("P", ("T1",)), ("D_1", ("F1",)))
+    entries = []
+    for body, brackets in hosted:
+        for spot in (*SPOTS, "object"):
+            kinds = ("transfer",) if spot == "object" else ("transfer", "move", "retreat")
+            for kind in kinds:
+                entries.append((kind, _result(kind, body, spot, (kind, body, spot) not in broken)))
+            for b in brackets:
+                entries.append(
+                    ("transfer", _result("transfer", b, spot, ("transfer", b, spot) not in broken))
+                )
+    base = tuple(tuple(row) for row in np.eye(4))
+    return Survey("t", "r", tuple(entries), load_workcell(), base, hosted, SPOTS, True)
+
+
+def test_a_recipe_with_every_operation_possible_is_carried_out() -> None:
+    assert why_not_carried_out(_survey(set())) == ""
+    assert why_not_carried_out(_survey(set()), ("P",)) == ""
+
+
+def test_one_spot_that_works_is_enough() -> None:
+    broken = {("move", "D_1", "spot_1"), ("transfer", "F1", "spot_1")}
+    assert why_not_carried_out(_survey(broken), ("P",)) == ""
+
+
+def test_the_pieces_must_work_at_one_spot() -> None:
+    broken = {("move", "D_1", "spot_1"), ("transfer", "F1", "spot_2")}
+    assert "D_1: no spot" in why_not_carried_out(_survey(broken), ("P",))
+
+
+def test_an_element_with_no_spot_that_works_blocks_the_recipe() -> None:
+    broken = {("move", "D_1", "spot_1"), ("retreat", "D_1", "spot_2")}
+    why = why_not_carried_out(_survey(broken), ("P",))
+    assert why.startswith("anchor P: D_1: no spot") and "retreat" in why
+    # With D_1 as the anchor it is never moved, and P moves from either spot.
+    assert why_not_carried_out(_survey(broken)) == ""
+
+
+def test_the_anchor_must_reach_the_pedestal_and_the_fixture_must_hold_one() -> None:
+    why = why_not_carried_out(_survey({("transfer", "P", "object")}), ("P",))
+    assert why == "anchor P: its transfer onto the pedestal is impossible"
+    why = why_not_carried_out(_survey({("transfer", "T1", "object")}), ("P",))
+    assert "bracket's transfer to the object's bay" in why
+    assert why_not_carried_out(_survey(set()), ()) == "no element may be the anchor in this cell"
+
+
+def test_check_lists_the_anchors_the_fixture_holds(capsys: pytest.CaptureFixture[str]) -> None:
+    tasks = [str(ROOT / "tasks" / f"{n}.yaml") for n in ("table", "console")]
+    assert main(["check", *tasks, "-q"]) == 0
+    out = capsys.readouterr().out
+    assert "anchors      P (the object area's fixture holds: resting_panel)" in out
+    assert "anchors      none (the object area's fixture holds: resting_panel)" in out
+
+
+@pytest.mark.slow
+def test_motion_of_the_table_within_its_limits(capsys: pytest.CaptureFixture[str]) -> None:
+    """`coassembly motion tasks/table.yaml --json --samples 100`: every ok trajectory,
+    re-sampled here, stays within the joint velocity and acceleration limits (finite
+    differences of the samples: averages, so never above the true peak)."""
+    code = main(["motion", str(ROOT / "tasks" / "table.yaml"), "--json", "--samples", "100", "-q"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == (0 if doc["carried_out"] else 1)
+    vmax = np.asarray(doc["limits"]["velocity"])
+    amax = np.asarray(doc["limits"]["acceleration"])
+    ok = [e for e in doc["operations"] if e["status"] == "ok"]
+    assert ok and doc["anchors"]["anchors"] == ["P"]
+    for e in ok:
+        t = np.asarray(e["trajectory"]["t"])
+        q = np.asarray(e["trajectory"]["q"])
+        assert np.all(np.diff(t) > 0)
+        v = np.diff(q, axis=0) / np.diff(t)[:, None]
+        assert np.all(np.abs(v) <= vmax * (1 + 1e-3) + 1e-4), e["id"]
+        mid = (t[1:] + t[:-1]) / 2
+        a = np.diff(v, axis=0) / np.diff(mid)[:, None]
+        assert np.all(np.abs(a) <= amax * (1 + 1e-2) + 1e-2), e["id"]
