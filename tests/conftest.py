@@ -28,3 +28,9 @@ def root() -> Path:
 @pytest.fixture(scope="session")
 def tasks_dir() -> Path:
     return TASKS
+
+
+@pytest.fixture(autouse=True)
+def _private_motion_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch) -> None:
+    """Every test's motion cache is a folder of the test session, never the user's."""
+    monkeypatch.setenv("COASSEMBLY_CACHE", str(tmp_path_factory.getbasetemp() / "motion-cache"))

@@ -230,6 +230,12 @@ def _add_motion(sub, common: _Parser) -> None:
         metavar="HZ",
         help="with --json, each trajectory sampled at HZ (default: none, to keep it small)",
     )
+    m.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="plan every operation again, ignoring and not filling the motion cache "
+        "($COASSEMBLY_CACHE, else $XDG_CACHE_HOME/coassembly/motion)",
+    )
     m.add_argument("--design", type=_positive, default=None, metavar="N")
     m.set_defaults(run=_cmd_motion)
 
@@ -740,6 +746,7 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
 def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
     from asp.recipes import enumerate_recipes
     from tmp.motion.anchors import anchor_report
+    from tmp.motion.cache import MotionCache
     from tmp.motion.cell import load_workcell
     from tmp.motion.survey import survey, survey_document, survey_table, why_not_carried_out
     from tmp.pipeline import (
@@ -765,10 +772,11 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
         print(f"{args.task}: {exc}")
         return EXIT_UNSOLVED
     report = anchor_report(task, design, load_workcell(scene))
+    cache = None if args.no_cache else MotionCache()
     docs, blocked = [], []
     for k, recipe in enumerate(recipes, 1):
         progress.say(f"{task.name}: recipe {recipe.id} ({k} of {len(recipes)}): planning")
-        s = survey(task, design, scene, recipe, progress=progress.say)
+        s = survey(task, design, scene, recipe, progress=progress.say, cache=cache)
         doc = survey_document(s, args.samples if args.json else None)
         doc["anchors"] = report.to_json()
         doc["carried_out"] = not (why := why_not_carried_out(s, report.anchors))
@@ -784,6 +792,11 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
             print(
                 f"  {'carried out' if doc['carried_out'] else 'not carried out: ' + doc['reason']}"
             )
+    if cache is not None:
+        progress.say(
+            f"{task.name}: motion cache {cache.root}: {cache.hits} served, {cache.stores} planned "
+            f"and stored, {cache.rejected} stale or corrupt entries rebuilt"
+        )
     for line in blocked:
         progress.warn(line)
     return EXIT_UNSOLVED if len(blocked) == len(docs) else EXIT_OK

@@ -5,7 +5,9 @@ operation.
 Pure modules (no pybullet): :mod:`~tmp.motion.transforms`, :mod:`~tmp.motion.kinematics`
 (DH forward kinematics and the analytic IK), :mod:`~tmp.motion.urdf` (the URDF generator),
 :mod:`~tmp.motion.components`, :mod:`~tmp.motion.grasps`, :mod:`~tmp.motion.cell` (the
-scene's ``workcell:`` section), :mod:`~tmp.motion.placements`, :mod:`~tmp.motion.storage`.
+scene's ``workcell:`` section), :mod:`~tmp.motion.placements`, :mod:`~tmp.motion.storage`,
+:mod:`~tmp.motion.anchors` (what the fixture holds), :mod:`~tmp.motion.cache` (results on
+disk). :mod:`~tmp.motion.survey` plans every robot operation of a recipe.
 pybullet is loaded only by :mod:`~tmp.motion.sim` (the :class:`Simulation` context
 manager) and :mod:`~tmp.motion.render`, toppra only by :mod:`~tmp.motion.timing`, and
 only when one of their names is used.

@@ -18,6 +18,11 @@ puts the parts where the operation finds them (its context), builds the
 
 Parts not elsewhere stay in storage. What a part rests on or enters is found, not
 listed: the bodies within :data:`SUPPORT_GAP` of it at rest.
+
+With a :class:`tmp.motion.cache.MotionCache`, each request is looked up by its key
+(:func:`tmp.motion.cache.motion_key`: the cell, the robot, the object's geometry, the
+method and the recipe composition it uses, the request, what stands where) before it is
+planned, and what is planned is stored; without one, every request is planned.
 """
 
 from __future__ import annotations
@@ -25,11 +30,13 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import replace
 
 import numpy as np
 
 from asp.recipes import Recipe
 from tmp.mating import MATING_TOLERANCE_DEG
+from tmp.motion.cache import MotionCache, motion_key, sim_state, static_digest
 from tmp.motion.cell import Workcell
 from tmp.motion.grasps import Grasp, grasps
 from tmp.motion.layout import (
@@ -53,11 +60,18 @@ MOVE_GRASPS = 8  # a move tries at most this many grasps, the most downward firs
 
 
 class Cell:
-    """One simulation of the workcell with a task's parts in storage."""
+    """One simulation of the workcell with a task's parts in storage; with ``cache``,
+    its requests' results are looked up there first and stored there once planned."""
 
-    def __init__(self, sim: Simulation, geometry: ObjectGeometry, recipe: Recipe) -> None:
+    def __init__(
+        self,
+        sim: Simulation,
+        geometry: ObjectGeometry,
+        recipe: Recipe,
+        cache: MotionCache | None = None,
+    ) -> None:
         assert sim.cell is not None
-        self.sim, self.geo, self.recipe = sim, geometry, recipe
+        self.sim, self.geo, self.recipe, self.cache = sim, geometry, recipe, cache
         self.cell: Workcell = sim.cell
         self.storage: StorageLayout = layout_storage(geometry.parts, self.cell.storage)
         sim.add_storage(self.storage)
@@ -65,6 +79,7 @@ class Cell:
         self.host = dict(recipe.hosts)
         self.unit_of = {c: u.body for u in self.units.values() for c in u.components}
         self.world_from_object = geometry.world_from_object(self.cell.object_area)
+        self._static: str | None = None  # the key's static part, once a cache asks
 
     # -- where parts are --------------------------------------------------------------
 
@@ -115,15 +130,29 @@ class Cell:
         speed: float | None,
         label: str,
         grasps_: Sequence[Grasp],
+        operation: Mapping[str, object],
         hold: bool = False,
     ) -> tuple[MotionResult, ...]:
-        """Find the place's supports, then plan with the payload back at its pick."""
+        """Find the place's supports, then plan with the payload back at its pick (or
+        take the results from the cache; ``operation`` is the method's part of the key)."""
         names = payload.names
         with self.placed(place):
             support = self.touching(names)
         world_from_grip = place[payload.grip]
         rest = Rest(rows(world_from_grip), tuple(direction), distance, support, speed, label)
-        return plan_operation(self.sim, Request(key, payload, pick, rest, tuple(grasps_), hold))
+        request = Request(key, payload, pick, rest, tuple(grasps_), hold)
+        if self.cache is None:
+            return plan_operation(self.sim, request)
+        if self._static is None:
+            self._static = static_digest(self.sim, self.geo)
+        cache_key = motion_key(self._static, operation, request, sim_state(self.sim))
+        expect = (key, replace(key, kind="retreat")) if hold else (key,)
+        found = self.cache.get(cache_key, expect=expect)
+        if found is not None:
+            return found
+        results = plan_operation(self.sim, request)
+        self.cache.put(cache_key, results)
+        return results
 
     def _storage_pick(self, part: str, turn: int = 0) -> tuple[Payload, Rest]:
         spec = self.storage.slot(part).part.spec
@@ -147,6 +176,7 @@ class Cell:
             None,
             "place",
             self.storage_grasps(part, turn),
+            {"method": "transfer_to_spot", "part": part, "spot": spot, "turn": turn},
         )[0]
 
     def transfer_to_bay(self, bracket: str, spot: str, turn: int = 0) -> MotionResult:
@@ -189,6 +219,13 @@ class Cell:
                 None,
                 "place",
                 self.storage_grasps(bracket),
+                {
+                    "method": "transfer_to_bay",
+                    "bracket": bracket,
+                    "spot": spot,
+                    "turn": turn,
+                    "host": unit,
+                },
             )[0]
 
     def transfer_anchor(self, body: str) -> MotionResult:
@@ -206,6 +243,7 @@ class Cell:
             None,
             "place",
             self.storage_grasps(body),
+            {"method": "transfer_anchor", "body": body},
         )[0]
 
     def move(
@@ -242,6 +280,15 @@ class Cell:
                 self.cell.motion.insertion_speed,
                 "insert",
                 candidates,
+                {
+                    "method": "move",
+                    "body": body,
+                    "spot": spot,
+                    "turn": turn,
+                    "context": sorted(context),
+                    "units": {u: self.units[u] for u in (body, *context)},
+                    "hold": hold,
+                },
                 hold,
             )
 

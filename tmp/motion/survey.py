@@ -29,6 +29,7 @@ from asp.recipes import Recipe
 from asp.task import Task
 from asp.templates import DEFAULT_OPERATIONS
 from tmp import ids
+from tmp.motion.cache import MotionCache
 from tmp.motion.cell import Workcell, load_workcell
 from tmp.motion.certify import world_box
 from tmp.motion.layout import object_geometry
@@ -65,8 +66,10 @@ def survey(
     scene: Scene,
     recipe: Recipe,
     progress: Callable[[str], None] | None = None,
+    cache: MotionCache | None = None,
 ) -> Survey:
-    """Every robot operation of ``recipe`` (module docstring), planned in ``scene``."""
+    """Every robot operation of ``recipe`` (module docstring), planned in ``scene``;
+    with ``cache``, each operation planned once (:mod:`tmp.motion.cache`)."""
     say = progress or (lambda _m: None)
     cell = load_workcell(scene)
     geo = object_geometry(task, design)
@@ -74,7 +77,7 @@ def survey(
     spots = tuple(s.name for s in cell.build_spots)
     out: list[tuple[str, MotionResult]] = []
     with Simulation(cell) as sim:
-        world = Cell(sim, geo, recipe)
+        world = Cell(sim, geo, recipe, cache=cache)
         neighbours = element_neighbours(world)
         turns: dict[tuple[str, str], int] = {}
         for body in world.units:
@@ -243,7 +246,9 @@ def _entry(op_id: str, r: MotionResult, samples: float | None) -> dict[str, Any]
     }
     if samples and r.ok:
         t, q = trajectory(r, samples)
-        e["trajectory"] = {"t": [round(float(v), 6) for v in t], "q": np.round(q, 6).tolist()}
+        # Nine decimals: finite differences of the samples at 100 Hz stay within 1e-5 of
+        # the true velocity and acceleration (six would add 1 % to an acceleration).
+        e["trajectory"] = {"t": [round(float(v), 9) for v in t], "q": np.round(q, 9).tolist()}
     return e
 
 

@@ -97,7 +97,7 @@ def test_motion_of_the_table_within_its_limits(capsys: pytest.CaptureFixture[str
         q = np.asarray(e["trajectory"]["q"])
         assert np.all(np.diff(t) > 0)
         v = np.diff(q, axis=0) / np.diff(t)[:, None]
-        assert np.all(np.abs(v) <= vmax * (1 + 1e-3) + 1e-4), e["id"]
+        assert np.all(np.abs(v) <= vmax * (1 + 1e-4)), e["id"]
         mid = (t[1:] + t[:-1]) / 2
         a = np.diff(v, axis=0) / np.diff(mid)[:, None]
-        assert np.all(np.abs(a) <= amax * (1 + 1e-2) + 1e-2), e["id"]
+        assert np.all(np.abs(a) <= amax * (1 + 1e-3)), e["id"]
