@@ -744,39 +744,31 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
 
 
 def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
-    from asp.recipes import enumerate_recipes
     from tmp.motion.anchors import anchor_report
     from tmp.motion.cache import MotionCache
     from tmp.motion.cell import load_workcell
     from tmp.motion.survey import survey, survey_document, survey_table, why_not_carried_out
-    from tmp.pipeline import (
-        NoDesign,
-        default_recipe,
-        find_recipe,
-        load_design,
-        load_scene_or_default,
-    )
+    from tmp.pipeline import NoDesign, load_design, load_scene_or_default
 
     scene = load_scene_or_default(args.scene)
     try:
         task, design = load_design(args.task, args.design, progress=progress.say)
         for w in task.warnings:
             progress.warn(w)
-        if args.all_recipes:
-            recipes = list(enumerate_recipes(task, design, limit=0).recipes)
-        elif args.recipe:
-            recipes = [find_recipe(task, design, args.recipe)]
-        else:
-            recipes = [default_recipe(task, design, scene)]
+        report = anchor_report(task, design, load_workcell(scene))
+        if not report.anchors:
+            return _no_anchor(args, task, report)
+        recipes = _motion_recipes(args, task, design, scene)
     except NoDesign as exc:
         print(f"{args.task}: {exc}")
         return EXIT_UNSOLVED
-    report = anchor_report(task, design, load_workcell(scene))
     cache = None if args.no_cache else MotionCache()
     docs, blocked = [], []
     for k, recipe in enumerate(recipes, 1):
         progress.say(f"{task.name}: recipe {recipe.id} ({k} of {len(recipes)}): planning")
-        s = survey(task, design, scene, recipe, progress=progress.say, cache=cache)
+        s = survey(
+            task, design, scene, recipe, progress=progress.say, cache=cache, anchors=report.anchors
+        )
         doc = survey_document(s, args.samples if args.json else None)
         doc["anchors"] = report.to_json()
         doc["carried_out"] = not (why := why_not_carried_out(s, report.anchors))
@@ -800,6 +792,38 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
     for line in blocked:
         progress.warn(line)
     return EXIT_UNSOLVED if len(blocked) == len(docs) else EXIT_OK
+
+
+def _no_anchor(args: argparse.Namespace, task: Any, report: Any) -> int:
+    """Say that no element can be the anchor in this cell: exit 1, nothing planned."""
+    why = (
+        f"cannot be built in this cell: the object area's fixture ({report.fixture}) holds "
+        f"none of its elements ({'; '.join(sorted(report.reasons(), key=_plainer)[:4])}"
+        f"{', ...' if len(report.rejected) > 4 else ''})"
+    )
+    if args.json:
+        doc = {"task": task.name, "anchors": report.to_json(), "carried_out": False, "reason": why}
+        print(dumps_json(doc), end="")
+    else:
+        print(f"{task.name}: {why}")
+    return EXIT_UNSOLVED
+
+
+def _plainer(reason: str) -> bool:
+    """Sort key: reasons about panels first (that a dowel is not a panel says little)."""
+    return "not a panel" in reason
+
+
+def _motion_recipes(args: argparse.Namespace, task: Any, design: Any, scene: Any) -> list[Any]:
+    """The recipes ``coassembly motion`` plans: ``--recipe``, every one, or the default."""
+    from asp.recipes import enumerate_recipes
+    from tmp.pipeline import default_recipe, find_recipe
+
+    if args.all_recipes:
+        return list(enumerate_recipes(task, design, limit=0).recipes)
+    if args.recipe:
+        return [find_recipe(task, design, args.recipe)]
+    return [default_recipe(task, design, scene)]
 
 
 def _print_ranking(ranking: Any) -> None:

@@ -16,15 +16,7 @@ from asp.design import Design, derive_designs
 from asp.recipes import Recipe, build_recipe, count_without_rules, enumerate_recipes
 from asp.status import DesignStatus, OrderStatus
 from asp.task import Task, load_task
-from cpsat import (
-    DEFAULT_PARAMS,
-    Schedule,
-    SolveParams,
-    SolveStatus,
-    plot_gantt,
-    solve,
-    validate,
-)
+from cpsat import DEFAULT_PARAMS, Schedule, SolveParams, SolveStatus, plot_gantt, validate
 from tmp.errors import TmpError
 from tmp.operations import OperationsModel
 from tmp.scene import DEFAULT_SCENE, Scene, load_scene
@@ -112,27 +104,31 @@ def find_recipe(task: Task, design: Design, spec: str | None) -> Recipe:
 DEFAULT_RECIPE_SEARCH = 50
 """int: How many recipes, in ``recipes`` order, :func:`default_recipe` looks at."""
 
+DEFAULT_ORDER_CONFLICTS = 20_000
+"""int: clingo's conflicts for each recipe's placement order in :func:`default_recipe`."""
+
 
 def default_recipe(task: Task, design: Design, scene: Scene) -> Recipe:
-    """The first recipe, in ``coassembly recipes`` order, whose operations model CP-SAT
-    schedules (with the nominal robot times): the recipe ``coassembly motion`` plans
-    without ``--recipe``.
+    """The first recipe, in ``coassembly recipes`` order, that has a placement order
+    under the mating rules (clingo, within DEFAULT_ORDER_CONFLICTS): the recipe
+    ``coassembly motion`` plans without ``--recipe``.
 
     Raises
     ------
     NoDesign
-        When none of the first DEFAULT_RECIPE_SEARCH has a schedule.
+        When none of the first DEFAULT_RECIPE_SEARCH has one.
     """
     from tmp.operations import build_operations
+    from tmp.sequence import plan_order
 
     result = enumerate_recipes(task, design, limit=DEFAULT_RECIPE_SEARCH)
     for recipe in result.recipes:
         om = build_operations(task, design, scene, recipe)
-        outcome = solve(om.model, SolveParams(effort=5.0))
-        if outcome.status in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE):
+        if plan_order(task, design, om, conflicts=DEFAULT_ORDER_CONFLICTS).status.has_order:
             return recipe
     raise NoDesign(
-        f"none of the first {DEFAULT_RECIPE_SEARCH} recipes has a schedule; name one with --recipe"
+        f"none of the first {DEFAULT_RECIPE_SEARCH} recipes has a placement order; "
+        "name one with --recipe"
     )
 
 

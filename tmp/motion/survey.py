@@ -67,9 +67,15 @@ def survey(
     recipe: Recipe,
     progress: Callable[[str], None] | None = None,
     cache: MotionCache | None = None,
+    anchors: Sequence[str] | None = None,
 ) -> Survey:
     """Every robot operation of ``recipe`` (module docstring), planned in ``scene``;
-    with ``cache``, each operation planned once (:mod:`tmp.motion.cache`)."""
+    with ``cache``, each operation planned once (:mod:`tmp.motion.cache`).
+
+    ``anchors``, the elements the fixture can hold (:mod:`tmp.motion.anchors`; None:
+    any), leave out what no plan asks for: the pedestal transfer of an element that
+    cannot be the anchor, the object's bay for its brackets, and the spot operations of
+    an element that is the only possible anchor (it is never moved)."""
     say = progress or (lambda _m: None)
     cell = load_workcell(scene)
     geo = object_geometry(task, design)
@@ -80,21 +86,25 @@ def survey(
         world = Cell(sim, geo, recipe, cache=cache)
         neighbours = element_neighbours(world)
         turns: dict[tuple[str, str], int] = {}
+        anchor_ok = {b: anchors is None or b in anchors for b in world.units}
+        moved = {b: anchors is None or tuple(anchors) != (b,) for b in world.units}
         for body in world.units:
-            for spot in spots:
+            for spot in spots if moved[body] else ():
                 turn, found = _element_at(world, body, spot, neighbours[body][:1], hold, say)
                 turns[(body, spot)] = turn
                 out += found
-            out.append((ids.transfer_op(body, ids.OBJECT), world.transfer_anchor(body)))
+            if anchor_ok[body]:
+                out.append((ids.transfer_op(body, ids.OBJECT), world.transfer_anchor(body)))
             say(f"{task.name}: {body}: its transfers and moves planned")
         for bracket, host in recipe.hosts:
             body = world.unit_of[host]
             op = ids.transfer_op(bracket, ids.at_host(host, ids.SPOT))
-            for spot in spots:
+            for spot in spots if moved[body] else ():
                 out.append((op, world.transfer_to_bay(bracket, spot, turns[(body, spot)])))
-            into = ids.transfer_op(bracket, ids.at_host(host, ids.OBJECT))
-            out.append((into, world.transfer_to_bay(bracket, ids.OBJECT)))
-        say(f"{task.name}: the brackets' transfers planned")
+            if anchor_ok[body]:
+                into = ids.transfer_op(bracket, ids.at_host(host, ids.OBJECT))
+                out.append((into, world.transfer_to_bay(bracket, ids.OBJECT)))
+            say(f"{task.name}: {bracket}: its transfers planned")
         hosted = tuple(
             (body, tuple(b for b, h in recipe.hosts if world.unit_of[h] == body))
             for body in world.units

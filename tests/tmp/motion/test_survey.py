@@ -101,3 +101,23 @@ def test_motion_of_the_table_within_its_limits(capsys: pytest.CaptureFixture[str
         mid = (t[1:] + t[:-1]) / 2
         a = np.diff(v, axis=0) / np.diff(mid)[:, None]
         assert np.all(np.abs(a) <= amax * (1 + 1e-3)), e["id"]
+
+
+@pytest.mark.parametrize(("name", "why"), [("console", "P_top_mid"), ("chair", "B: ")])
+def test_motion_of_a_task_no_fixture_holds_says_so_at_once(
+    capsys: pytest.CaptureFixture[str], name: str, why: str
+) -> None:
+    """The chair rests upside down on its back rail and the console's top is a flat: the
+    default cell's fixture holds neither, so nothing is planned: exit 1, the reason."""
+    assert main(["motion", str(ROOT / "tasks" / f"{name}.yaml"), "--json", "-q"]) == 1
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["carried_out"] is False and doc["anchors"]["anchors"] == []
+    assert "cannot be built in this cell" in doc["reason"]
+    rejected = {r["component"]: r["reason"] for r in doc["anchors"]["rejected"]}
+    assert why.rstrip(": ") in rejected
+
+
+def test_the_fixture_any_scene_holds_every_element(capsys: pytest.CaptureFixture[str]) -> None:
+    scene = str(ROOT / "scenes" / "fixture_any.yaml")
+    assert main(["check", str(ROOT / "tasks" / "chair.yaml"), "--scene", scene, "-q"]) == 0
+    assert "anchors      B, L_BL, L_BR, L_FL, L_FR, R, S, U_L, U_R" in capsys.readouterr().out
