@@ -111,12 +111,14 @@ DEFAULT_ORDER_CONFLICTS = 20_000
 def default_recipe(task: Task, design: Design, scene: Scene) -> Recipe:
     """The first recipe, in ``coassembly recipes`` order, that has a placement order
     under the mating rules (clingo, within DEFAULT_ORDER_CONFLICTS): the recipe
-    ``coassembly motion`` plans without ``--recipe``.
+    ``coassembly motion`` plans without ``--recipe``. When none of the first
+    DEFAULT_RECIPE_SEARCH has one (the chair's first recipes), the recipe of clingo's
+    cheapest placement order over every recipe (the choose method's first step).
 
     Raises
     ------
     NoDesign
-        When none of the first DEFAULT_RECIPE_SEARCH has one.
+        When clingo finds no recipe with a placement order either.
     """
     from tmp.operations import build_operations
     from tmp.sequence import plan_order
@@ -126,10 +128,11 @@ def default_recipe(task: Task, design: Design, scene: Scene) -> Recipe:
         om = build_operations(task, design, scene, recipe)
         if plan_order(task, design, om, conflicts=DEFAULT_ORDER_CONFLICTS).status.has_order:
             return recipe
-    raise NoDesign(
-        f"none of the first {DEFAULT_RECIPE_SEARCH} recipes has a placement order; "
-        "name one with --recipe"
-    )
+    whole = build_operations(task, design, scene)
+    order = plan_order(task, design, whole, conflicts=DEFAULT_ORDER_CONFLICTS)
+    if order.status.has_order:
+        return build_recipe(design, dict(order.hosts))
+    raise NoDesign("clingo found no recipe with a placement order; name one with --recipe")
 
 
 def load_scene_or_default(path: str | Path | None) -> Scene:

@@ -69,6 +69,7 @@ class Cell:
         geometry: ObjectGeometry,
         recipe: Recipe,
         cache: MotionCache | None = None,
+        at_spots: Sequence[str] | None = None,
     ) -> None:
         assert sim.cell is not None
         self.sim, self.geo, self.recipe, self.cache = sim, geometry, recipe, cache
@@ -79,6 +80,10 @@ class Cell:
         self.host = dict(recipe.hosts)
         self.unit_of = {c: u.body for u in self.units.values() for c in u.components}
         self.world_from_object = geometry.world_from_object(self.cell.object_area)
+        # The bulkiest element that may stand at a spot: what every other spot holds
+        # while a part is transferred to one (the fullest context, :meth:`fullest`).
+        movable = [b for b in self.units if at_spots is None or b in at_spots]
+        self.bulkiest = max(movable, key=self._volume, default=None)
         self._static: str | None = None  # the key's static part, once a cache asks
 
     # -- where parts are --------------------------------------------------------------
@@ -90,6 +95,33 @@ class Cell:
             for name, pose in poses.items():
                 self.sim.set_pose(name, pose)
             yield
+
+    def _volume(self, body: str) -> float:
+        """The summed box volumes of an element's parts (ties: the first in order)."""
+        unit = self.units[body]
+        return sum(
+            float(np.prod(self.geo.spec(n).size)) for n in (*unit.components, *unit.brackets)
+        )
+
+    @contextlib.contextmanager
+    def fullest(self, spot: str) -> Iterator[tuple[str, ...]]:
+        """The fullest cell a transfer to ``spot`` can meet in any plan: storage full (as
+        it is), every other spot holding the bulkiest element that may stand at a spot,
+        and the complete object in the object area, as stand-in bodies (``ghost:...``)
+        taken out on the way out. Yields the context's description for the key."""
+        with self.sim.scratch():
+            told: list[str] = []
+            if self.bulkiest is not None:
+                unit = self.units[self.bulkiest]
+                for other in (s.name for s in self.cell.build_spots if s.name != spot):
+                    for n, spec, m in element_at_spot(self.geo, unit, self.cell, other, 0.0):
+                        self.sim.add_part(f"ghost:{other}:{n}", spec, m)
+                    told.append(f"{other}:{self.bulkiest}")
+            for unit in self.units.values():
+                for n, spec, m in element_in_object(self.geo, unit, self.world_from_object):
+                    self.sim.add_part(f"ghost:object:{n}", spec, m)
+            told.append("object:complete")
+            yield tuple(told)
 
     def touching(self, names: Sequence[str]) -> tuple[str, ...]:
         """Bodies, other than ``names``, within SUPPORT_GAP of one of them."""
@@ -162,8 +194,15 @@ class Cell:
         return payload, pick
 
     def transfer_to_spot(self, part: str, spot: str, turn: int = 0) -> MotionResult:
-        """A structural body from storage onto a spot's cradle."""
-        key = MotionKey("transfer", part, part, spot, None, turn)
+        """A structural body from storage onto a spot's cradle, in the fullest context
+        (:meth:`fullest`), so that its path holds in every plan."""
+        with self.fullest(spot) as context:
+            return self._transfer_to_spot(part, spot, turn, context)
+
+    def _transfer_to_spot(
+        self, part: str, spot: str, turn: int, context: tuple[str, ...]
+    ) -> MotionResult:
+        key = MotionKey("transfer", part, part, spot, None, turn, context)
         payload, pick = self._storage_pick(part, turn)
         dest = world_from_spot_component(self.cell, spot, payload.spec) @ rot_z(math.radians(turn))
         return self._plan(
@@ -180,7 +219,17 @@ class Cell:
         )[0]
 
     def transfer_to_bay(self, bracket: str, spot: str, turn: int = 0) -> MotionResult:
-        """A bracket from storage to its place in a spot's bay (or the object's)."""
+        """A bracket from storage to its place in a spot's bay, its host and the host's
+        other brackets there, in the fullest context (:meth:`fullest`); or to the
+        object's bay, beside the anchor alone (the object's state is a later issue)."""
+        if spot == "object":
+            return self._transfer_to_bay(bracket, spot, turn, ())
+        with self.fullest(spot) as context:
+            return self._transfer_to_bay(bracket, spot, turn, context)
+
+    def _transfer_to_bay(
+        self, bracket: str, spot: str, turn: int, around: tuple[str, ...]
+    ) -> MotionResult:
         host = self.unit_of[self.host[bracket]]
         unit = self.units[host]
         index = bay_index(unit, bracket)
@@ -205,7 +254,7 @@ class Cell:
             spot,
             index,
             turn,
-            tuple(sorted(context)) if spot == "object" else (),
+            tuple(sorted(context)) if spot == "object" else around,
         )
         with self.placed(context):
             payload, pick = self._storage_pick(bracket)

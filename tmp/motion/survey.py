@@ -83,7 +83,12 @@ def survey(
     spots = tuple(s.name for s in cell.build_spots)
     out: list[tuple[str, MotionResult]] = []
     with Simulation(cell) as sim:
-        world = Cell(sim, geo, recipe, cache=cache)
+        moved_ok = (
+            None
+            if anchors is None or len(anchors) != 1
+            else [u.body for u in geo.units(recipe) if u.body not in anchors]
+        )
+        world = Cell(sim, geo, recipe, cache=cache, at_spots=moved_ok)
         neighbours = element_neighbours(world)
         turns: dict[tuple[str, str], int] = {}
         anchor_ok = {b: anchors is None or b in anchors for b in world.units}

@@ -422,3 +422,28 @@ def test_a_dowel_turned_on_its_cradle_is_picked_turned_from_storage(world):
     assert (on_cradle @ grasp.matrix)[2, 2] < -0.9
     # The same grasp, unturned in storage, would come from below on the turned cradle.
     assert (world.storage_pose(part) @ grasp.matrix)[2, 2] > 0.9
+
+
+# -- the fullest context of a transfer ------------------------------------------------
+
+
+def test_the_fullest_context_stands_in_for_every_plan_and_goes_away(world, transfer):
+    """While a part is transferred to a spot, every other spot holds the bulkiest
+    element and the object area the complete object, as stand-in bodies taken out
+    afterwards; the transfer's key names that context."""
+    before = set(world.sim.bodies)
+    with world.fullest(SPOT) as context:
+        ghosts = {n for n in world.sim.bodies if n.startswith("ghost:")}
+        others = {s.name for s in world.cell.build_spots} - {SPOT}
+        assert context == (*(f"{s}:{world.bulkiest}" for s in sorted(others)), "object:complete")
+        every_part = {n for u in world.units.values() for n in (*u.components, *u.brackets)}
+        assert {f"ghost:object:{n}" for n in every_part} <= ghosts
+        bulk = world.units[world.bulkiest]
+        for s in others:
+            assert {f"ghost:{s}:{n}" for n in (*bulk.components, *bulk.brackets)} <= ghosts
+        # The stand-ins are where they say: the object's at their places in it.
+        name = next(iter(world.units))
+        placed = world.unit_in_object(world.units[name])[name]
+        assert np.allclose(world.sim.pose(f"ghost:object:{name}"), placed)
+    assert set(world.sim.bodies) == before
+    assert transfer.key.context == context
