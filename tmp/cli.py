@@ -747,6 +747,7 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
     from tmp.motion.anchors import anchor_report
     from tmp.motion.cache import MotionCache
     from tmp.motion.cell import load_workcell
+    from tmp.motion.errors import StorageLayoutError
     from tmp.motion.survey import survey, survey_document, survey_table, why_not_carried_out
     from tmp.pipeline import NoDesign, load_design, load_scene_or_default
 
@@ -766,9 +767,13 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
     docs, blocked = [], []
     for k, recipe in enumerate(recipes, 1):
         progress.say(f"{task.name}: recipe {recipe.id} ({k} of {len(recipes)}): planning")
-        s = survey(
-            task, design, scene, recipe, progress=progress.say, cache=cache, anchors=report.anchors
-        )
+        try:
+            s = survey(
+                task, design, scene, recipe, progress.say, cache=cache, anchors=report.anchors
+            )
+        except StorageLayoutError as exc:  # well formed, but this cell cannot hold the parts
+            print(f"{task.name}: cannot be built in this cell: {exc}")
+            return EXIT_UNSOLVED
         doc = survey_document(s, args.samples if args.json else None)
         doc["anchors"] = report.to_json()
         doc["carried_out"] = not (why := why_not_carried_out(s, report.anchors))

@@ -121,3 +121,15 @@ def test_the_fixture_any_scene_holds_every_element(capsys: pytest.CaptureFixture
     scene = str(ROOT / "scenes" / "fixture_any.yaml")
     assert main(["check", str(ROOT / "tasks" / "chair.yaml"), "--scene", scene, "-q"]) == 0
     assert "anchors      B, L_BL, L_BR, L_FL, L_FR, R, S, U_L, U_R" in capsys.readouterr().out
+
+
+def test_a_cell_whose_storage_cannot_hold_the_parts_says_so(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """With a fixture that holds any element, the console still cannot be built here:
+    its 64 parts do not fit the storage area (exit 1, the field to change)."""
+    scene = str(ROOT / "scenes" / "fixture_any.yaml")
+    task = str(ROOT / "tasks" / "console.yaml")
+    assert main(["motion", task, "--scene", scene, "-q"]) == 1
+    out = capsys.readouterr().out
+    assert "cannot be built in this cell: workcell.storage.area.size" in out
