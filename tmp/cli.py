@@ -231,6 +231,12 @@ def _add_motion(sub, common: _Parser) -> None:
         help="with --json, each trajectory sampled at HZ (default: none, to keep it small)",
     )
     m.add_argument(
+        "--out",
+        metavar="DIR",
+        help="key frames: a picture of each transfer's and move's grasp and release, "
+        "with its path (frames.json lists them; one folder per recipe with --all-recipes)",
+    )
+    m.add_argument(
         "--no-cache",
         action="store_true",
         help="plan every operation again, ignoring and not filling the motion cache "
@@ -744,10 +750,13 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
 
 
 def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
+    from pathlib import Path
+
     from tmp.motion.anchors import anchor_report
     from tmp.motion.cache import MotionCache
     from tmp.motion.cell import load_workcell
     from tmp.motion.errors import StorageLayoutError
+    from tmp.motion.frames import render_frames
     from tmp.motion.survey import survey, survey_document, survey_table, why_not_carried_out
     from tmp.pipeline import NoDesign, load_design, load_scene_or_default
 
@@ -774,6 +783,10 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
         except StorageLayoutError as exc:  # well formed, but this cell cannot hold the parts
             print(f"{task.name}: cannot be built in this cell: {exc}")
             return EXIT_UNSOLVED
+        if args.out:
+            folder = Path(args.out) / recipe.id if len(recipes) > 1 else Path(args.out)
+            names = render_frames(task, design, scene, recipe, s, folder, progress.say)
+            progress.say(f"{task.name}: wrote {len(names)} files to {folder}, frames.json last")
         doc = survey_document(s, args.samples if args.json else None)
         doc["anchors"] = report.to_json()
         doc["carried_out"] = not (why := why_not_carried_out(s, report.anchors))

@@ -204,7 +204,7 @@ class Cell:
     ) -> MotionResult:
         key = MotionKey("transfer", part, part, spot, None, turn, context)
         payload, pick = self._storage_pick(part, turn)
-        dest = world_from_spot_component(self.cell, spot, payload.spec) @ rot_z(math.radians(turn))
+        dest = self.spot_place(part, spot, turn)
         return self._plan(
             key,
             payload,
@@ -230,23 +230,9 @@ class Cell:
     def _transfer_to_bay(
         self, bracket: str, spot: str, turn: int, around: tuple[str, ...]
     ) -> MotionResult:
-        host = self.unit_of[self.host[bracket]]
-        unit = self.units[host]
+        unit = self.units[self.unit_of[self.host[bracket]]]
         index = bay_index(unit, bracket)
-        if spot == "object":
-            frame, bay = self.cell.object_area.pose.matrix, self.cell.object_area.bracket_bay
-            context = {n: m for n, m in self.unit_in_object(unit).items() if n not in unit.brackets}
-        else:
-            frame, bay = self.cell.spot(spot).pose.matrix, self.cell.spot_fixture.bracket_bay
-            context = {
-                n: m
-                for n, m in self.unit_at_spot(unit, spot, turn).items()
-                if n not in unit.brackets
-            }
-        places = bracket_bay_poses(frame, bay, self.geo.spec(bracket))
-        for other in unit.brackets:
-            if other != bracket:
-                context[other] = places[bay_index(unit, other)]
+        context, place = self.bay_scene(bracket, spot, turn)
         key = MotionKey(
             "transfer",
             bracket,
@@ -262,7 +248,7 @@ class Cell:
                 key,
                 payload,
                 pick,
-                {bracket: places[index]},
+                {bracket: place},
                 DOWN,
                 self.cell.motion.lift,
                 None,
@@ -277,11 +263,43 @@ class Cell:
                 },
             )[0]
 
+    def bay_scene(
+        self, bracket: str, spot: str, turn: int = 0
+    ) -> tuple[dict[str, Transform], Transform]:
+        """Where a bracket goes in a spot's bay (or the object's), and what stands there
+        when it does: its host (at the spot, turned, or in the object) and the host's
+        other brackets in their bay places."""
+        unit = self.units[self.unit_of[self.host[bracket]]]
+        if spot == "object":
+            frame, bay = self.cell.object_area.pose.matrix, self.cell.object_area.bracket_bay
+            context = {n: m for n, m in self.unit_in_object(unit).items() if n not in unit.brackets}
+        else:
+            frame, bay = self.cell.spot(spot).pose.matrix, self.cell.spot_fixture.bracket_bay
+            context = {
+                n: m
+                for n, m in self.unit_at_spot(unit, spot, turn).items()
+                if n not in unit.brackets
+            }
+        places = bracket_bay_poses(frame, bay, self.geo.spec(bracket))
+        for other in unit.brackets:
+            if other != bracket:
+                context[other] = places[bay_index(unit, other)]
+        return context, places[bay_index(unit, bracket)]
+
+    def spot_place(self, part: str, spot: str, turn: int = 0) -> Transform:
+        """Where a structural body rests on a spot's cradle, turned by ``turn`` degrees."""
+        spec = self.storage.slot(part).part.spec
+        return world_from_spot_component(self.cell, spot, spec) @ rot_z(math.radians(turn))
+
+    def anchor_place(self, body: str) -> Transform:
+        """Where the anchor's body rests on the pedestal."""
+        return self.world_from_object @ self.geo.object_from(body)
+
     def transfer_anchor(self, body: str) -> MotionResult:
         """The anchor's body from storage onto the object area's pedestal."""
         key = MotionKey("transfer", body, body, "object")
         payload, pick = self._storage_pick(body)
-        dest = self.world_from_object @ self.geo.object_from(body)
+        dest = self.anchor_place(body)
         return self._plan(
             key,
             payload,
