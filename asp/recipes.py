@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -180,10 +181,13 @@ def enumerate_recipes(
     limit: int = DEFAULT_LIMIT,
     progress: Callable[[str], None] | None = None,
     distinct: bool = False,
+    timeout: float | None = None,
 ) -> RecipeResult:
     """Enumerate recipes of a design under the task's part mode and the user's rules.
 
-    Stops after ``limit`` recipes (0: no limit). Without rules and in automatic part
+    Stops after ``limit`` recipes (0: no limit), or after ``timeout`` wall-clock
+    seconds (the caller's cap; None: none), with the recipes found by then, or status
+    ``unknown`` when none was found nor proven impossible. Without rules and in automatic part
     mode the counts are exact without enumerating (recipes: a product over brackets;
     strategies: Burnside's lemma); otherwise they are exact only when the enumeration
     finishes. With ``distinct``, one recipe per strategy is enumerated, the symmetry
@@ -212,8 +216,23 @@ def enumerate_recipes(
         if progress is not None and n % 10000 == 0:
             progress(f"recipes: {n} enumerated")
 
-    out = prog.solve(limit=limit, assumptions=assumptions, on_model=tick)
+    out = prog.solve(limit=limit, assumptions=assumptions, on_model=tick, timeout=timeout)
     common = {"automorphisms": len(group), "symmetry_used": len(kept), "symmetry_note": note}
+    if not out.satisfiable and not out.unsatisfiable:
+        why = "the time limit came before the recipe search found one or proved there is none"
+        return RecipeResult(
+            RecipeStatus.UNKNOWN,
+            (),
+            None,
+            0,
+            0,
+            False,
+            out.optimal_only,
+            why,
+            (why,),
+            None,
+            **common,
+        )
     if not out.satisfiable:
         words = explain(task, design, rules, out)
         return RecipeResult(
@@ -303,36 +322,55 @@ def _fixing_program(task: Task, design: Design, rules: Sequence[str | Path]) -> 
 
 
 def check_recipe(
-    task: Task, design: Design, rules: Sequence[str | Path], hosts: dict[str, str]
+    task: Task,
+    design: Design,
+    rules: Sequence[str | Path],
+    hosts: dict[str, str],
+    timeout: float | None = None,
 ) -> tuple[bool, tuple[tuple[str, str], ...]]:
     """Whether the rules allow a host choice; if not, a minimal set of its hosts that
-    they reject together (clingo's core, shrunk by deletion), to cut it as a whole."""
+    they reject together (clingo's core, shrunk by deletion), to cut it as a whole.
+    Within ``timeout`` wall-clock seconds (None: no limit): a choice not shown allowed
+    by then counts as rejected, whole."""
+    clock = time.monotonic()
     prog = _fixing_program(task, design, rules)
     base = rule_assumptions(prog)
     fixes: list[Atom] = [("_fix", (b, h)) for b, h in sorted(hosts.items())]
-    out = prog.solve(limit=1, assumptions=[*base, *fixes])
+    out = prog.solve(limit=1, assumptions=[*base, *fixes], timeout=_left(timeout, clock))
     if out.satisfiable:
         return True, ()
     core = [a for a in out.core if a[0] == "_fix"] or fixes
     for atom in list(core):
         trial = [a for a in core if a != atom]
-        if not prog.solve(limit=1, assumptions=[*base, *trial]).satisfiable:
+        left = _left(timeout, clock)
+        if prog.solve(limit=1, assumptions=[*base, *trial], timeout=left).unsatisfiable:
             core = trial
     return False, tuple((str(a[1][0]), str(a[1][1])) for a in core)
 
 
+def _left(timeout: float | None, clock: float) -> float | None:
+    """What is left of ``timeout`` seconds since ``clock`` (None: no limit)."""
+    return None if timeout is None else max(0.0, timeout - (time.monotonic() - clock))
+
+
 def host_domains(
-    task: Task, design: Design, rules: Sequence[str | Path]
+    task: Task, design: Design, rules: Sequence[str | Path], timeout: float | None = None
 ) -> dict[str, tuple[str, ...]]:
     """For every bracket, the components that host it in at least one recipe under the
-    rules: the unary rules (a bracket never on a panel) become domains."""
+    rules: the unary rules (a bracket never on a panel) become domains. Within
+    ``timeout`` wall-clock seconds (None: no limit): a host not proven impossible by
+    then is kept."""
+    clock = time.monotonic()
     prog = _fixing_program(task, design, rules)
     base = rule_assumptions(prog)
     out: dict[str, tuple[str, ...]] = {}
     for b, _t in design.brackets:
         keep = []
         for h in sorted({c.component for c in design.joined(b)}):
-            if prog.solve(limit=1, assumptions=[*base, ("_fix", (b, h))]).satisfiable:
+            found = prog.solve(
+                limit=1, assumptions=[*base, ("_fix", (b, h))], timeout=_left(timeout, clock)
+            )
+            if not found.unsatisfiable:
                 keep.append(h)
         out[b] = tuple(keep)
     return out

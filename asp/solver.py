@@ -89,6 +89,7 @@ class SolveOutcome:
     satisfiable: bool
     core: tuple[Atom, ...]  # failed assumptions when unsatisfiable
     optimal_only: bool
+    unsatisfiable: bool = False  # proven: no model (not just none found before a cut)
 
 
 @dataclass(frozen=True)
@@ -252,8 +253,11 @@ class Program:
         limit: int = 0,
         assumptions: Sequence[Atom] = (),
         on_model: Callable[[int], None] | None = None,
+        timeout: float | None = None,
     ) -> SolveOutcome:
-        """Enumerate up to ``limit`` models (0: all) under assumptions that must hold.
+        """Enumerate up to ``limit`` models (0: all) under assumptions that must hold,
+        for at most ``timeout`` wall-clock seconds (None: no limit; a search it cuts is
+        neither exhausted nor unsatisfiable).
 
         With preferences (``#minimize`` in a user rule file) only optimal models are
         returned.
@@ -281,16 +285,17 @@ class Program:
                 on_model(len(models))
 
         with self._ctl.solve(assumptions=lits, on_model=take, async_=True) as handle:
-            _wait(handle, None)
+            _wait(handle, timeout)
             result = handle.get()
             # An asynchronous solve gives its core by the handle, not by on_core.
             failed = self._failed(assumptions, handle.core()) if result.unsatisfiable else ()
         return SolveOutcome(
             tuple(models),
             bool(result.exhausted),
-            bool(result.satisfiable),
+            bool(result.satisfiable) or bool(models),
             failed,
             self.has_preferences,
+            bool(result.unsatisfiable),
         )
 
     def optimize(

@@ -23,6 +23,7 @@ class RecipeStatus(enum.StrEnum):
 
     OK = "ok"
     NONE = "none"  # no recipe under the rules; the result's reason names the cause
+    UNKNOWN = "unknown"  # the wall-clock cap came before the search found one or proved none
 
 
 class OrderStatus(enum.StrEnum):

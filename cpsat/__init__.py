@@ -40,6 +40,7 @@ from cpsat.params import SolveParams as SolveParams
 from cpsat.params import cut as cut
 from cpsat.params import deadline_in as deadline_in
 from cpsat.params import seconds_left as seconds_left
+from cpsat.params import timeout_of as timeout_of
 from cpsat.schedule import ObjectiveResult as ObjectiveResult
 from cpsat.schedule import Schedule as Schedule
 from cpsat.schedule import ScheduledOperation as ScheduledOperation

@@ -98,3 +98,9 @@ def seconds_left(deadline: float | None) -> float:
 def cut(deadline: float | None) -> bool:
     """Whether ``deadline`` has come: a search that asks stops with what it has."""
     return deadline is not None and time.monotonic() >= deadline
+
+
+def timeout_of(deadline: float | None) -> float | None:
+    """The wall-clock seconds left until ``deadline`` as a timeout for a search that
+    takes one (clingo's): None without a deadline, never negative."""
+    return None if deadline is None else max(0.0, seconds_left(deadline))

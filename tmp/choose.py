@@ -34,7 +34,7 @@ from asp.sequence import Order
 from asp.status import OrderStatus
 from asp.strategies import Automorphism, act, automorphisms, strategy_id
 from asp.task import Task
-from cpsat import Forbidden, Guard, Schedule, SolveParams, cut, solve
+from cpsat import Forbidden, Guard, Schedule, SolveParams, cut, solve, timeout_of
 from tmp import ids
 from tmp.best_schedule import check_schedule, proven, schedule_one
 from tmp.bounds import recipe_bound, with_bound
@@ -68,7 +68,7 @@ def rank_chosen(
     budget = Budget(params.effort)
     group = automorphisms(design)
     checked = bool(rules) or task.parts_mode == "manual"
-    domains = host_domains(task, design, rules) if checked else None
+    domains = host_domains(task, design, rules, timeout_of(params.deadline)) if checked else None
     say(f"{task.name}: choosing the recipe: its placement order by clingo, then CP-SAT")
     base = build_operations(task, design, scene, candidates=domains)
     bound = recipe_bound(base)
@@ -231,7 +231,11 @@ def _whole(
     check_schedule(whole_om, whole)
     hosts = {b: hs[0] for b, hs in whole_om.candidates if len(hs) == 1}
     hosts.update(ids.hosts_chosen(whole.choices))
-    ok, core = check_recipe(task, design, rules, hosts) if checked else (True, ())
+    ok, core = (
+        check_recipe(task, design, rules, hosts, timeout_of(params.deadline))
+        if checked
+        else (True, ())
+    )
     if ok:
         return whole, (whole_om, whole, build_recipe(design, hosts))
     return whole, Forbidden(
@@ -303,7 +307,7 @@ def _spread(
         }
         r = build_recipe(design, hosts)
         if checked:
-            ok, _core = check_recipe(task, design, rules, hosts)
+            ok, _core = check_recipe(task, design, rules, hosts, timeout_of(params.deadline))
             if not ok:
                 continue
         own = build_operations(task, design, scene, r)

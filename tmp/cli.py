@@ -218,7 +218,7 @@ def _add_motion(sub, common: _Parser) -> None:
     which.add_argument(
         "--recipe",
         metavar="ID",
-        help="a recipe id, or hosts BRACKET=HOST,... (default: the first that has a schedule)",
+        help="a recipe id, or hosts BRACKET=HOST,... (default: the first with a placement order)",
     )
     which.add_argument("--all-recipes", action="store_true", help="every recipe of the task")
     m.add_argument("--scene", metavar="FILE")
@@ -628,13 +628,15 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
             "recipe": recipe.id,
             "sequential": result.sequential,
             "reason": result.reason,
+            **sched.to_dict(timing=False),
             "effort": args.effort.name,
             "cut": was_cut,
-            **sched.to_dict(timing=False),
         }
         print(dumps_json(doc), end="")
     else:
         _print_schedule(task, recipe, result)
+        if was_cut:
+            print(f"  cut by --time-limit {args.time_limit:g} s: the best found by then")
     return EXIT_OK if sched.status.has_solution else EXIT_UNSOLVED
 
 
@@ -769,6 +771,8 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
         if not report.anchors:
             return _no_anchor(args, task, report)
         recipes = _motion_recipes(args, task, design, scene)
+        if not recipes:
+            raise NoDesign("no recipe under the rules (coassembly recipes says why)")
     except NoDesign as exc:
         print(f"{args.task}: {exc}")
         return EXIT_UNSOLVED
@@ -781,7 +785,12 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
                 task, design, scene, recipe, progress.say, cache=cache, anchors=report.anchors
             )
         except StorageLayoutError as exc:  # well formed, but this cell cannot hold the parts
-            print(f"{task.name}: cannot be built in this cell: {exc}")
+            why = f"cannot be built in this cell: {exc}"
+            if args.json:
+                doc = {"task": task.name, "anchors": report.to_json(), "carried_out": False}
+                print(dumps_json({**doc, "reason": why}), end="")
+            else:
+                print(f"{task.name}: {why}")
             return EXIT_UNSOLVED
         if args.out:
             folder = Path(args.out) / recipe.id if len(recipes) > 1 else Path(args.out)

@@ -133,9 +133,6 @@ def _branch_and_bound(
         if limit is not None and count >= limit:
             done[i] = replace(d, why="limit")
             continue
-        if cut(params.deadline):
-            done[i] = replace(d, why="cut")
-            continue
         if i not in sampled:
             if d.bound >= kth - 1e-9:
                 done[i] = replace(d, why="pruned")
@@ -158,9 +155,12 @@ def _branch_and_bound(
             # The same scheduling problem renamed: the same optimum and bound.
             done[i] = replace(d, result=twin.result, mirror_of=twin.recipe.id)
             continue
+        if cut(params.deadline):
+            done[i] = replace(d, why="cut")
+            continue
         cutoff = math.inf if i in sampled else min(kth, own)
         say(
-            f"{task.name}: scheduling recipe {d.recipe.id} ({count + 1} scheduled, bound "
+            f"{task.name}: scheduling recipe {d.recipe.id} (#{count + 1}, bound "
             f"{d.bound:.1f}); best so far {_best_so_far(best, top)}"
         )
         result = schedule_one(task, design, scene, d.recipe, params, cutoff=cutoff, explain=False)

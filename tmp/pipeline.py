@@ -16,7 +16,15 @@ from asp.design import Design, derive_designs
 from asp.recipes import Recipe, build_recipe, count_without_rules, enumerate_recipes
 from asp.status import DesignStatus, OrderStatus
 from asp.task import Task, load_task
-from cpsat import DEFAULT_PARAMS, Schedule, SolveParams, SolveStatus, plot_gantt, validate
+from cpsat import (
+    DEFAULT_PARAMS,
+    Schedule,
+    SolveParams,
+    SolveStatus,
+    cut,
+    plot_gantt,
+    validate,
+)
 from tmp.errors import TmpError
 from tmp.operations import OperationsModel
 from tmp.scene import DEFAULT_SCENE, Scene, load_scene
@@ -182,6 +190,10 @@ def schedule_recipe(
     whole = build_operations(task, design, scene, recipe)
     if len(whole.model.operations) > LARGE_RECIPE:
         result = schedule_by_order(task, design, scene, recipe, params, own=whole)
+        if result is None and cut(params.deadline):
+            empty = no_schedule(whole.model, params)
+            reason = "the time limit came before a placement order was found"
+            return Scheduled(whole, empty, (), 0.0, reason)
         if result is None:
             # Say why: clingo again, now with the whole effort to prove there is none.
             order = plan_order(

@@ -25,7 +25,7 @@ from asp.design import Design
 from asp.recipes import count_without_rules, enumerate_recipes
 from asp.status import RecipeStatus
 from asp.task import Task
-from cpsat import DEFAULT_PARAMS, SolveParams, cut
+from cpsat import DEFAULT_PARAMS, SolveParams, cut, timeout_of
 from tmp.choose import rank_chosen
 from tmp.enumerate import rank_enumerated
 from tmp.ranked import Ranking
@@ -88,7 +88,11 @@ def _rank(
     # does not use.
     say(f"{task.name}: enumerating the recipes" + (" under the rules" if rules else ""))
     first = enumerate_recipes(
-        task, design, rules, limit=1 if many and method != "enumerate" else ENUMERATE_LIMIT + 1
+        task,
+        design,
+        rules,
+        limit=1 if many and method != "enumerate" else ENUMERATE_LIMIT + 1,
+        timeout=timeout_of(params.deadline),
     )
     if first.status is not RecipeStatus.OK:
         return Ranking(task.name, "enumerate", (), 0, 0, 0, None, "", reason=first.reason)
@@ -96,7 +100,9 @@ def _rank(
     chosen = method or ("enumerate" if few else "choose")
     if chosen == "enumerate":
         if not few:
-            first = enumerate_recipes(task, design, rules, limit=0)
+            first = enumerate_recipes(
+                task, design, rules, limit=0, timeout=timeout_of(params.deadline)
+            )
         return rank_enumerated(
             task,
             design,

@@ -24,7 +24,7 @@ from asp.design import Design
 from asp.recipes import Recipe
 from asp.sequence import HostCost, Mating, Order, find_order
 from asp.task import Task
-from cpsat import Precedence, Schedule, cut, seconds_left
+from cpsat import Precedence, Schedule, cut, timeout_of
 from cpsat.greedy import greedy_schedule, improve_priorities
 from tmp import ids
 from tmp.bounds import host_work
@@ -93,7 +93,7 @@ def plan_order(
         dict(om.candidates),
         anchors,
         (*(c.hosts for c in om.cuts), *cuts),
-        None if deadline is None else max(0.0, seconds_left(deadline)),
+        timeout_of(deadline),
         dict(om.units),
         conflicts,
     )

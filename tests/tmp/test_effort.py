@@ -108,3 +108,40 @@ def test_a_bad_effort_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str])
     assert main(["solve", TABLE, "--effort", "fast"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "--effort" in err and "fast" in err
+
+
+def test_the_time_limit_cuts_a_clingo_stage_too(tmp_path: Path) -> None:
+    """A user rule clingo cannot finish with (pigeonhole) makes the recipe enumeration
+    a long clingo stage: --time-limit 2 stops it, and the run says it was cut."""
+    rule = tmp_path / "pigeonhole.lp"
+    rule.write_text(
+        "pigeon(1..13). hole(1..12).\n"
+        "1 { in(P, H) : hole(H) } 1 :- pigeon(P).\n"
+        ":- in(P, H), in(Q, H), P < Q.\n"
+    )
+    out = tmp_path / "out"
+    start = time.monotonic()
+    code = main(
+        ["solve", TABLE, "--rules", str(rule), "--time-limit", "2", "--out", str(out), "-q"]
+    )
+    assert time.monotonic() - start < 12.0
+    doc = json.loads((out / "plans.json").read_bytes())
+    assert code == 1 and doc["cut"] is True and "time limit" in doc["reason"]
+
+
+def test_progress_repeats_the_last_line_while_a_stage_is_silent() -> None:
+    import io
+
+    from tmp.progress import Progress
+
+    stream = io.StringIO()
+    with Progress(stream=stream, heartbeat=0.1) as progress:
+        progress.say("table: scheduling recipe r1")
+        time.sleep(0.45)
+    lines = stream.getvalue().splitlines()
+    assert lines[0].endswith("table: scheduling recipe r1")
+    assert len(lines) >= 3 and all("... still: table: scheduling recipe r1" in x for x in lines[1:])
+    with Progress(stream=stream, quiet=True, heartbeat=0.1) as quiet:
+        quiet.say("nothing")
+        time.sleep(0.25)
+    assert stream.getvalue().splitlines() == lines

@@ -81,7 +81,7 @@ class Cell:
         self.unit_of = {c: u.body for u in self.units.values() for c in u.components}
         self.world_from_object = geometry.world_from_object(self.cell.object_area)
         # The bulkiest element that may stand at a spot: what every other spot holds
-        # while a part is transferred to one (the fullest context, :meth:`fullest`).
+        # while a part is transferred to one (a full cell, :meth:`fullest`).
         movable = [b for b in self.units if at_spots is None or b in at_spots]
         self.bulkiest = max(movable, key=self._volume, default=None)
         self._static: str | None = None  # the key's static part, once a cache asks
@@ -105,10 +105,12 @@ class Cell:
 
     @contextlib.contextmanager
     def fullest(self, spot: str) -> Iterator[tuple[str, ...]]:
-        """The fullest cell a transfer to ``spot`` can meet in any plan: storage full (as
-        it is), every other spot holding the bulkiest element that may stand at a spot,
-        and the complete object in the object area, as stand-in bodies (``ghost:...``)
-        taken out on the way out. Yields the context's description for the key."""
+        """A full cell for a transfer to ``spot``: storage full (as it is), every other
+        spot holding the bulkiest element that may stand at a spot (unturned), and the
+        complete object in the object area, as stand-in bodies (``ghost:...``) taken
+        out on the way out. Yields the context's description for the key. Not every
+        plan's cell is within it (another element's shape, a turn, brackets in another
+        spot's bay)."""
         with self.sim.scratch():
             told: list[str] = []
             if self.bulkiest is not None:
@@ -194,8 +196,8 @@ class Cell:
         return payload, pick
 
     def transfer_to_spot(self, part: str, spot: str, turn: int = 0) -> MotionResult:
-        """A structural body from storage onto a spot's cradle, in the fullest context
-        (:meth:`fullest`), so that its path holds in every plan."""
+        """A structural body from storage onto a spot's cradle, in a full cell
+        (:meth:`fullest`)."""
         with self.fullest(spot) as context:
             return self._transfer_to_spot(part, spot, turn, context)
 
@@ -220,7 +222,7 @@ class Cell:
 
     def transfer_to_bay(self, bracket: str, spot: str, turn: int = 0) -> MotionResult:
         """A bracket from storage to its place in a spot's bay, its host and the host's
-        other brackets there, in the fullest context (:meth:`fullest`); or to the
+        other brackets there, in a full cell (:meth:`fullest`); or to the
         object's bay, beside the anchor alone (the object's state is a later issue)."""
         if spot == "object":
             return self._transfer_to_bay(bracket, spot, turn, ())

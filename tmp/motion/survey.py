@@ -127,15 +127,16 @@ def _element_at(
     say: Callable[[str], None],
 ) -> tuple[int, list[tuple[str, MotionResult]]]:
     """An element's transfer to ``spot`` and its move from there (and its retreat), at
-    the first turn for which both work (else the first turn's)."""
+    the first turn for which all work (else the first turn's)."""
     chosen: tuple[int, MotionResult, tuple[MotionResult, ...]] | None = None
     for turn in TURNS:
         t = world.transfer_to_spot(body, spot, turn)
         m = world.move(body, spot, turn, context, hold)
         say(f"{body}@{spot} turn {turn}: transfer {t.status.value}, move {m[0].status.value}")
-        if chosen is None or (t.ok and m[0].ok):
+        works = t.ok and all(r.ok for r in m)  # the move and, held, its retreat
+        if chosen is None or works:
             chosen = (turn, t, m)
-        if t.ok and m[0].ok:
+        if works:
             break
     assert chosen is not None
     turn, t, m = chosen

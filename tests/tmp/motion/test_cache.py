@@ -22,7 +22,6 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -159,17 +158,15 @@ def test_unknown_values_are_refused_not_dropped_from_a_key():
 
 
 def test_a_second_identical_request_is_served_from_the_cache(world, monkeypatch, tmp_path, calls):
+    # Served, not planned: the spy on the planner counts one call (times are for
+    # BENCHMARKS.md, not for a test on a busy machine).
     cache = _cached(world, monkeypatch, tmp_path)
-    t0 = time.perf_counter()
     cold = world.transfer_to_bay(BRACKET, SPOT)
-    t1 = time.perf_counter()
     hot = world.transfer_to_bay(BRACKET, SPOT)
-    t2 = time.perf_counter()
     assert cold.ok and hot == cold
     assert len(calls) == 1  # planning ran once
     assert (cache.hits, cache.misses, cache.stores) == (1, 1, 1)
     assert len(_entries(tmp_path)) == 1
-    assert t2 - t1 < (t1 - t0) / 5, (t1 - t0, t2 - t1)
 
 
 def test_a_move_and_its_retreat_are_one_entry(world, monkeypatch, tmp_path, calls):
@@ -396,5 +393,6 @@ def test_the_cache_module_does_not_import_pybullet():
 
 
 def test_an_entry_error_is_a_value_error():
-    with pytest.raises(EntryError):
+    assert issubclass(EntryError, ValueError)
+    with pytest.raises(ValueError):
         entry_results(b"[]", "a" * 64)

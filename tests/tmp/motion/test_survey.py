@@ -87,7 +87,7 @@ def test_motion_of_the_table_within_its_limits(capsys: pytest.CaptureFixture[str
     differences of the samples: averages, so never above the true peak)."""
     code = main(["motion", str(ROOT / "tasks" / "table.yaml"), "--json", "--samples", "100", "-q"])
     doc = json.loads(capsys.readouterr().out)
-    assert code == (0 if doc["carried_out"] else 1)
+    assert code == 0 and doc["carried_out"] is True  # BENCHMARKS.md: the table is built
     vmax = np.asarray(doc["limits"]["velocity"])
     amax = np.asarray(doc["limits"]["acceleration"])
     ok = [e for e in doc["operations"] if e["status"] == "ok"]
