@@ -21,7 +21,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from asp.design import Design
-from asp.solver import Atom, Program, SolveOutcome, fact, iter_atoms
+from asp.solver import Atom, Program, SolveOutcome, fact, iter_atoms, time_left
 from asp.status import RecipeStatus
 from asp.strategies import (
     automorphisms,
@@ -336,21 +336,16 @@ def check_recipe(
     prog = _fixing_program(task, design, rules)
     base = rule_assumptions(prog)
     fixes: list[Atom] = [("_fix", (b, h)) for b, h in sorted(hosts.items())]
-    out = prog.solve(limit=1, assumptions=[*base, *fixes], timeout=_left(timeout, clock))
+    out = prog.solve(limit=1, assumptions=[*base, *fixes], timeout=time_left(timeout, clock))
     if out.satisfiable:
         return True, ()
     core = [a for a in out.core if a[0] == "_fix"] or fixes
     for atom in list(core):
         trial = [a for a in core if a != atom]
-        left = _left(timeout, clock)
+        left = time_left(timeout, clock)
         if prog.solve(limit=1, assumptions=[*base, *trial], timeout=left).unsatisfiable:
             core = trial
     return False, tuple((str(a[1][0]), str(a[1][1])) for a in core)
-
-
-def _left(timeout: float | None, clock: float) -> float | None:
-    """What is left of ``timeout`` seconds since ``clock`` (None: no limit)."""
-    return None if timeout is None else max(0.0, timeout - (time.monotonic() - clock))
 
 
 def host_domains(
@@ -368,7 +363,7 @@ def host_domains(
         keep = []
         for h in sorted({c.component for c in design.joined(b)}):
             found = prog.solve(
-                limit=1, assumptions=[*base, ("_fix", (b, h))], timeout=_left(timeout, clock)
+                limit=1, assumptions=[*base, ("_fix", (b, h))], timeout=time_left(timeout, clock)
             )
             if not found.unsatisfiable:
                 keep.append(h)

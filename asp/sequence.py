@@ -25,7 +25,7 @@ from pathlib import Path
 
 from asp.design import Design
 from asp.recipes import recipe_facts, rule_assumptions
-from asp.solver import Atom, Program, fact, iter_atoms
+from asp.solver import Atom, Program, fact, iter_atoms, time_left
 from asp.status import OrderStatus
 from asp.task import Task
 
@@ -142,8 +142,8 @@ def find_order(
     core = [a for a in out.core if a[0] == "_mating"]
     minimal = True
     for atom in list(core):
-        left = None if timeout is None else timeout - (time.monotonic() - clock)
-        if left is not None and left <= 0:
+        left = time_left(timeout, clock)
+        if left == 0.0:
             minimal = False
             break
         trial = [a for a in core if a != atom]

@@ -375,6 +375,12 @@ def iter_atoms(model: tuple[Atom, ...], name: str) -> Iterator[tuple[Value, ...]
             yield args
 
 
+def time_left(timeout: float | None, clock: float) -> float | None:
+    """What is left of ``timeout`` wall-clock seconds since ``clock`` (on
+    :func:`time.monotonic`), never negative; None: no limit."""
+    return None if timeout is None else max(0.0, timeout - (time.monotonic() - clock))
+
+
 def _wait(handle: clingo.SolveHandle, timeout: float | None) -> None:
     """Wait for an asynchronous solve in short steps, so that Ctrl-C (KeyboardInterrupt,
     delivered only between bytecodes of the main thread) cancels it at once and

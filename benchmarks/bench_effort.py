@@ -37,11 +37,16 @@ CLI = [sys.executable, "-m", "tmp.cli"]
 DEFAULT_HANDLER = "import signal; signal.signal(signal.SIGINT, signal.default_int_handler)\n"
 
 
-def _solve(args: list[str]) -> tuple[float, int, str]:
-    """Run ``coassembly solve ARGS``: wall seconds, exit status, stderr."""
-    start = time.monotonic()
-    done = subprocess.run([*CLI, "solve", *args], cwd=ROOT, capture_output=True, text=True)
-    return time.monotonic() - start, done.returncode, done.stderr
+def _solve(args: list[str]) -> tuple[float, int, str, bytes]:
+    """Run ``coassembly solve ARGS --out DIR`` into a fresh folder: wall seconds, exit
+    status, stderr and the bytes of plans.json."""
+    with tempfile.TemporaryDirectory() as out:
+        start = time.monotonic()
+        done = subprocess.run(
+            [*CLI, "solve", *args, "--out", out], cwd=ROOT, capture_output=True, text=True
+        )
+        wall = time.monotonic() - start
+        return wall, done.returncode, done.stderr, (Path(out) / "plans.json").read_bytes()
 
 
 def _plans(doc: dict) -> str:
@@ -50,9 +55,8 @@ def _plans(doc: dict) -> str:
 
 def efforts(names: list[str]) -> None:
     for name in names:
-        with tempfile.TemporaryDirectory() as out:
-            wall, code, _err = _solve(["tasks/table.yaml", "--effort", name, "--out", out, "-q"])
-            doc = json.loads((Path(out) / "plans.json").read_text())
+        wall, code, _err, plans = _solve(["tasks/table.yaml", "--effort", name, "-q"])
+        doc = json.loads(plans)
         print(
             f"table --effort {name}: {wall:.1f} s, exit {code}, plans {_plans(doc)}, "
             f"proven {doc['proven']}",
@@ -62,10 +66,8 @@ def efforts(names: list[str]) -> None:
 
 def cap(limits: list[float]) -> None:
     for limit in limits:
-        with tempfile.TemporaryDirectory() as out:
-            args = ["tasks/shelf.yaml", "--time-limit", f"{limit:g}", "--out", out]
-            wall, code, err = _solve(args)
-            doc = json.loads((Path(out) / "plans.json").read_text())
+        wall, code, err, plans = _solve(["tasks/shelf.yaml", "--time-limit", f"{limit:g}"])
+        doc = json.loads(plans)
         stamps = [float(x[1:].split("s]")[0]) for x in err.splitlines() if x.startswith("[")]
         read, last = (stamps[0], stamps[-1]) if stamps else (0.0, 0.0)
         print(
@@ -116,9 +118,8 @@ def hog() -> None:
             spin = [sys.executable, "-c", "while True: pass"]
             spinners = [subprocess.Popen(spin) for _ in range(os.cpu_count() or 2)]
         try:
-            with tempfile.TemporaryDirectory() as out:
-                wall, _code, _err = _solve([*args, "--out", out])
-                outs.append((wall, (Path(out) / "plans.json").read_bytes()))
+            wall, _code, _err, plans = _solve(args)
+            outs.append((wall, plans))
         finally:
             for s in spinners:
                 s.kill()

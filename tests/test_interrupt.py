@@ -68,15 +68,21 @@ def test_ctrl_c_stops_the_search_within_two_seconds(code: str) -> None:
         assert child.stdout.readline().strip() == b"searching"
         time.sleep(1.0)  # into the search
         assert child.poll() is None, "the search ended by itself: the test proves nothing"
-        sent = time.monotonic()
-        child.send_signal(signal.SIGINT)
-        try:
-            _out, err = child.communicate(timeout=10)
-        finally:
-            child.kill()
-        elapsed = time.monotonic() - sent
+        err, elapsed = _ctrl_c(child)
     assert child.returncode == 130, err.decode()
     assert elapsed < 2.0
+
+
+def _ctrl_c(child: subprocess.Popen) -> tuple[bytes, float]:
+    """Send the child SIGINT (what a terminal's Ctrl-C sends); its stderr and the
+    seconds until it ended (killed after 10 s)."""
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    try:
+        _out, err = child.communicate(timeout=10)
+    finally:
+        child.kill()
+    return err, time.monotonic() - sent
 
 
 # A user rule that clingo cannot finish with: pigeonhole, 13 pigeons in 12 holes,
@@ -117,13 +123,8 @@ def _interrupt_cli(args: list[str], ready: bytes, settle: float) -> tuple[int, f
             seen += line
         time.sleep(settle)
         assert child.poll() is None, "the stage ended by itself: the test proves nothing"
-        sent = time.monotonic()
-        child.send_signal(signal.SIGINT)
-        try:
-            _out, err = child.communicate(timeout=10)
-        finally:
-            child.kill()
-        return child.returncode, time.monotonic() - sent, (seen + err).decode()
+        err, elapsed = _ctrl_c(child)
+        return child.returncode, elapsed, (seen + err).decode()
 
 
 @pytest.mark.parametrize(

@@ -124,7 +124,7 @@ class Budget:
 
     def conflicts(self) -> int:
         """clingo's budget for the placement order search (:func:`order_conflicts`)."""
-        return order_conflicts(self.effort)
+        return order_conflicts(self.effort, self.share("order"))
 
     def rest(self) -> float:
         """The whole model's seconds: what the stages before it leave of the plan's."""

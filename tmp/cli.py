@@ -785,13 +785,7 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
                 task, design, scene, recipe, progress.say, cache=cache, anchors=report.anchors
             )
         except StorageLayoutError as exc:  # well formed, but this cell cannot hold the parts
-            why = f"cannot be built in this cell: {exc}"
-            if args.json:
-                doc = {"task": task.name, "anchors": report.to_json(), "carried_out": False}
-                print(dumps_json({**doc, "reason": why}), end="")
-            else:
-                print(f"{task.name}: {why}")
-            return EXIT_UNSOLVED
+            return _not_built(args, task, report, f"cannot be built in this cell: {exc}")
         if args.out:
             folder = Path(args.out) / recipe.id if len(recipes) > 1 else Path(args.out)
             names = render_frames(task, design, scene, recipe, s, folder, progress.say)
@@ -828,6 +822,12 @@ def _no_anchor(args: argparse.Namespace, task: Any, report: Any) -> int:
         f"none of its elements ({'; '.join(sorted(report.reasons(), key=_plainer)[:4])}"
         f"{', ...' if len(report.rejected) > 4 else ''})"
     )
+    return _not_built(args, task, report, why)
+
+
+def _not_built(args: argparse.Namespace, task: Any, report: Any, why: str) -> int:
+    """Say why the task cannot be built in this cell (``--json``: a document with the
+    anchors): exit 1."""
     if args.json:
         doc = {"task": task.name, "anchors": report.to_json(), "carried_out": False, "reason": why}
         print(dumps_json(doc), end="")

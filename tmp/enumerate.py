@@ -69,6 +69,7 @@ def rank_enumerated(
     group = automorphisms(design)
     done: list[Done] = []
     full: dict[str, OperationsModel] = {}  # recipe id -> the recipe's own model
+    say(f"{task.name}: {len(recipes)} recipes enumerated; bounding each")
     for k, r in enumerate(recipes):
         if cut(params.deadline):
             say(f"{task.name}: the time limit came after {k} of {len(recipes)} recipes bounded")

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from asp.design import Design, derive_designs
 from asp.recipes import Recipe, build_recipe, count_without_rules, enumerate_recipes
+from asp.sequence import Order
 from asp.status import DesignStatus, OrderStatus
 from asp.task import Task, load_task
 from cpsat import (
@@ -182,10 +183,9 @@ def schedule_recipe(
     ``params.effort`` in all), since one solve per anchor would take far too long.
     """
     from tmp.best_schedule import no_schedule, schedule_one
-    from tmp.budget import order_conflicts
     from tmp.by_order import schedule_by_order
     from tmp.operations import build_operations
-    from tmp.sequence import plan_order, why_no_order
+    from tmp.sequence import why_no_order
 
     whole = build_operations(task, design, scene, recipe)
     if len(whole.model.operations) > LARGE_RECIPE:
@@ -196,13 +196,7 @@ def schedule_recipe(
             return Scheduled(whole, empty, (), 0.0, reason)
         if result is None:
             # Say why: clingo again, now with the whole effort to prove there is none.
-            order = plan_order(
-                task,
-                design,
-                whole,
-                conflicts=order_conflicts(params.effort, 1.0),
-                deadline=params.deadline,
-            )
+            order = _whole_order(task, design, whole, params)
             reason = (
                 why_no_order(whole, order)
                 if order.status is OrderStatus.NONE
@@ -211,13 +205,7 @@ def schedule_recipe(
             empty = no_schedule(whole.model, params)
             return Scheduled(whole, empty, (), 0.0, reason)
     else:
-        order = plan_order(
-            task,
-            design,
-            whole,
-            conflicts=order_conflicts(params.effort, 1.0),
-            deadline=params.deadline,
-        )
+        order = _whole_order(task, design, whole, params)
         if order.status is OrderStatus.NONE:
             empty = no_schedule(whole.model, params)
             return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))
@@ -230,6 +218,16 @@ def schedule_recipe(
         violations = tuple(validate(om.model, schedule))
         sequential = sum(op.end - op.start for op in schedule.operations)
     return Scheduled(om, schedule, violations, sequential)
+
+
+def _whole_order(task: Task, design: Design, om: OperationsModel, params: SolveParams) -> Order:
+    """clingo's placement order for a recipe's model with the whole effort's conflicts
+    (to prove there is none, or say why), within the deadline."""
+    from tmp.budget import order_conflicts
+    from tmp.sequence import plan_order
+
+    conflicts = order_conflicts(params.effort, 1.0)
+    return plan_order(task, design, om, conflicts=conflicts, deadline=params.deadline)
 
 
 def gantt_bytes(schedule: Schedule, formats: tuple[str, ...], title: str) -> dict[str, bytes]:

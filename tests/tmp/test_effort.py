@@ -113,12 +113,10 @@ def test_a_bad_effort_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str])
 def test_the_time_limit_cuts_a_clingo_stage_too(tmp_path: Path) -> None:
     """A user rule clingo cannot finish with (pigeonhole) makes the recipe enumeration
     a long clingo stage: --time-limit 2 stops it, and the run says it was cut."""
+    from tests.test_interrupt import PIGEONHOLE
+
     rule = tmp_path / "pigeonhole.lp"
-    rule.write_text(
-        "pigeon(1..13). hole(1..12).\n"
-        "1 { in(P, H) : hole(H) } 1 :- pigeon(P).\n"
-        ":- in(P, H), in(Q, H), P < Q.\n"
-    )
+    rule.write_text(PIGEONHOLE)
     out = tmp_path / "out"
     start = time.monotonic()
     code = main(

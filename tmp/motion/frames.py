@@ -10,12 +10,10 @@ in the object). The files of one run are one set (:func:`tmp.io.write_set`), wit
 
 from __future__ import annotations
 
-import io
 import json
 from collections.abc import Callable
 from pathlib import Path
 
-import matplotlib.image as mpimg
 import numpy as np
 
 from asp.design import Design
@@ -24,7 +22,7 @@ from asp.task import Task
 from tmp.io import write_set
 from tmp.motion.cell import load_workcell
 from tmp.motion.layout import object_geometry
-from tmp.motion.render import Camera, decorate, render, trace_path
+from tmp.motion.render import Camera, decorate, png_bytes, render, trace_path
 from tmp.motion.requests import Cell
 from tmp.motion.results import MotionKey, MotionResult, Q
 from tmp.motion.sim import Simulation
@@ -64,7 +62,7 @@ def render_frames(
             pick, place = _scenes(world, r.key)
             frames = ((_grasp_q(r), pick), (_release_q(r), place))
             images = [_frame(sim, r, q, poses) for q, poses in frames]
-            files[_file_name(r.key)] = _png(np.hstack(images))
+            files[_file_name(r.key)] = png_bytes(np.hstack(images))
             say(f"{survey.task}: frames of {op_id} at {r.key.spot}")
     names = sorted(files)
     doc = {"task": survey.task, "recipe": survey.recipe, "files": [*names, MANIFEST]}
@@ -132,9 +130,3 @@ def _file_name(key: MotionKey) -> str:
     bay = "" if key.bay is None else f"_bay{key.bay}"
     turn = f"_turn{key.turn}" if key.turn else ""
     return f"{key.kind}_{key.part}_{key.spot}{bay}{turn}.png"
-
-
-def _png(image: np.ndarray) -> bytes:
-    buffer = io.BytesIO()
-    mpimg.imsave(buffer, image, format="png")
-    return buffer.getvalue()

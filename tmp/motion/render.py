@@ -157,11 +157,16 @@ def render(sim: Simulation, camera: Camera) -> np.ndarray:
     return pixels[:, :, :3].copy()
 
 
-def save_png(image: np.ndarray, path: str | Path) -> Path:
-    """Write an RGB image as a PNG, atomically."""
+def png_bytes(image: np.ndarray) -> bytes:
+    """An RGB image as the bytes of a PNG file."""
     buffer = io.BytesIO()
     matplotlib.image.imsave(buffer, image, format="png")
-    return atomic_write(path, buffer.getvalue())
+    return buffer.getvalue()
+
+
+def save_png(image: np.ndarray, path: str | Path) -> Path:
+    """Write an RGB image as a PNG, atomically."""
+    return atomic_write(path, png_bytes(image))
 
 
 def render_png(sim: Simulation, path: str | Path, camera: Camera = CELL_CAMERA) -> Path:

@@ -82,17 +82,13 @@ def survey(
     hold = not cell.fixtures_hold
     spots = tuple(s.name for s in cell.build_spots)
     out: list[tuple[str, MotionResult]] = []
+    bodies = [u.body for u in geo.units(recipe)]
+    anchor_ok = {b: anchors is None or b in anchors for b in bodies}
+    moved = {b: anchors is None or tuple(anchors) != (b,) for b in bodies}
     with Simulation(cell) as sim:
-        moved_ok = (
-            None
-            if anchors is None or len(anchors) != 1
-            else [u.body for u in geo.units(recipe) if u.body not in anchors]
-        )
-        world = Cell(sim, geo, recipe, cache=cache, at_spots=moved_ok)
+        world = Cell(sim, geo, recipe, cache=cache, at_spots=[b for b in bodies if moved[b]])
         neighbours = element_neighbours(world)
         turns: dict[tuple[str, str], int] = {}
-        anchor_ok = {b: anchors is None or b in anchors for b in world.units}
-        moved = {b: anchors is None or tuple(anchors) != (b,) for b in world.units}
         for body in world.units:
             for spot in spots if moved[body] else ():
                 turn, found = _element_at(world, body, spot, neighbours[body][:1], hold, say)
