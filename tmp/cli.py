@@ -225,7 +225,7 @@ def _add_motion(sub, common: _Parser) -> None:
     m.add_argument("--json", action="store_true", help="one JSON document on stdout")
     m.add_argument(
         "--samples",
-        type=_positive_float,
+        type=_positive_hz,
         default=None,
         metavar="HZ",
         help="with --json, each trajectory sampled at HZ (default: none, to keep it small)",
@@ -263,14 +263,18 @@ def _effort(text: str) -> Effort:
         raise argparse.ArgumentTypeError(str(exc).removeprefix("--effort: ")) from None
 
 
-def _positive_float(text: str) -> float:
+def _positive_float(text: str, unit: str = "seconds") -> float:
     try:
         x = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, found {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected a number of {unit}, found {text!r}") from None
     if not x > 0 or x != x or x == float("inf"):
-        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, found {text}")
+        raise argparse.ArgumentTypeError(f"expected a positive number of {unit}, found {text}")
     return x
+
+
+def _positive_hz(text: str) -> float:
+    return _positive_float(text, "samples per second")
 
 
 def _nonnegative(text: str) -> int:
@@ -322,30 +326,31 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _cmd_check(args: argparse.Namespace, progress: Progress) -> int:
     from asp.task import load_task
+    from tmp.motion.cell import load_workcell
     from tmp.pipeline import load_scene_or_default
 
-    scene = load_scene_or_default(args.scene)
+    # The scene is read, and checked, once, before any task is summarised.
+    workcell = load_workcell(load_scene_or_default(args.scene))
     for path in args.tasks:
         task = load_task(path)
         for w in task.warnings:
             progress.warn(w)
         print(_summary(task))
-        print(f"  anchors      {_anchors_line(task, scene)}")
+        print(f"  anchors      {_anchors_line(task, workcell)}")
     return EXIT_OK
 
 
-def _anchors_line(task: Any, scene: Any) -> str:
+def _anchors_line(task: Any, workcell: Any) -> str:
     """The elements the object area's fixture can hold as the anchor, in words."""
     from asp.design import derive_designs
     from tmp.errors import MotionError
     from tmp.motion.anchors import anchor_report
-    from tmp.motion.cell import load_workcell
 
     designs = derive_designs(task)
     if len(designs.designs) != 1:
         return "not known: the task has no single design"
     try:
-        report = anchor_report(task, designs.designs[0], load_workcell(scene))
+        report = anchor_report(task, designs.designs[0], workcell)
     except MotionError as exc:
         return f"not known: {exc}"
     fixture = f"(the object area's fixture holds: {report.fixture})"

@@ -133,3 +133,23 @@ def test_a_cell_whose_storage_cannot_hold_the_parts_says_so(
     assert main(["motion", task, "--scene", scene, "-q"]) == 1
     out = capsys.readouterr().out
     assert "cannot be built in this cell: workcell.storage.area.size" in out
+
+
+def test_a_bad_fixture_is_one_line_before_any_summary(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    text = (ROOT / "scenes" / "default.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("fixture: resting_panel", "fixture: floating", 1))
+    assert main(["check", str(ROOT / "tasks" / "table.yaml"), "--scene", str(bad), "-q"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert captured.err.strip().splitlines() == [
+        f"error: {bad}: workcell.object_area.fixture: expected resting_panel or any, "
+        "found 'floating'"
+    ]
+
+
+def test_samples_are_per_second(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["motion", str(ROOT / "tasks" / "table.yaml"), "--samples", "0", "-q"]) == 2
+    assert "--samples: expected a positive number of samples per second" in capsys.readouterr().err
