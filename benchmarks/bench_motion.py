@@ -1,7 +1,7 @@
 """Plan, certify and time every robot operation of a task's default recipe.
 
     .venv/bin/python benchmarks/bench_motion.py [--task table] [--json | --markdown]
-        [--samples HZ] [--scene FILE] [--no-cache]
+        [--samples HZ] [--scene FILE] [--no-cache] [--jobs N] [--count]
 
 What ``coassembly motion TASK`` runs (:mod:`tmp.motion.survey`), timed: the default
 recipe (:func:`tmp.pipeline.default_recipe`), every robot operation of it a plan can ask
@@ -9,24 +9,29 @@ for, over every candidate spot, with the motion cache unless ``--no-cache``. It 
 the table (``--json``: the document with the wall time; ``--markdown``: BENCHMARKS.md's
 table of durations per kind, part and spot beside the nominal constants, and every
 impossible instance with its reason) and exits 0 once it is written, impossible entries
-included. See BENCHMARKS.md.
+included. ``--count`` plans nothing: it prints how many operation instances the default
+recipe has, and every recipe together (for a task too large to plan, or one the cell
+cannot hold). See BENCHMARKS.md.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 
 from asp.errors import AspError
+from asp.recipes import enumerate_recipes
 from tmp.errors import MotionError, SceneFileError
 from tmp.motion.anchors import possible_anchors
 from tmp.motion.cache import MotionCache
 from tmp.motion.cell import load_workcell
 from tmp.motion.survey import (
+    instance_count,
     nominal,
     survey,
     survey_document,
@@ -49,6 +54,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--scene", default=str(DEFAULT_SCENE))
     ap.add_argument("--no-cache", action="store_true", help="plan every operation again")
     ap.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    ap.add_argument("--jobs", type=int, default=None, help="worker processes (default: cores)")
+    ap.add_argument("--count", action="store_true", help="count the instances, plan nothing")
     args = ap.parse_args(argv)
     if args.samples is not None and not args.samples > 0:
         ap.error("--samples must be positive")
@@ -65,7 +72,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         anchors = possible_anchors(task, design, load_workcell(scene))
         cache = None if args.no_cache else MotionCache()
         recipe = default_recipe(task, design, scene)
-        s = survey(task, design, scene, recipe, progress, cache=cache, anchors=anchors)
+        if args.count:
+            return count(task, design, scene, recipe, anchors)
+        jobs = args.jobs or os.cpu_count() or 1
+        s = survey(task, design, scene, recipe, progress, cache=cache, anchors=anchors, jobs=jobs)
     except (AspError, SceneFileError) as e:  # the input is wrong
         print(f"bench_motion.py: {e}", file=sys.stderr)
         return 2
@@ -84,6 +94,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     else:
         print(survey_table(doc))
         print(f"wall {doc['wall_seconds']} s")
+    return 0
+
+
+def count(task, design, scene, recipe, anchors) -> int:
+    """Print the instance counts of the default recipe and of every recipe."""
+    every = enumerate_recipes(task, design, limit=0).recipes
+    each = [instance_count(task, design, scene, r, anchors) for r in every]
+    one = instance_count(task, design, scene, recipe, anchors)
+    print(
+        f"{task.name}: anchors {', '.join(anchors) or 'none'}; recipe {recipe.id}: {one} "
+        f"instances; {len(every)} recipes: {sum(each)} instances in all "
+        f"({min(each)}-{max(each)} each)"
+    )
     return 0
 
 

@@ -46,8 +46,8 @@ workcell:
     bracket_tray: {pitch: 0.075, height: 0.01}
   build_spot:                                       # the fixture of every build spot
     cradle: [0.09, 0.006, 0.06]                      # rib the dowel or panel rests on (thin: closed fingers pass beside it)
-    zone: [0.26, 0.30, 0.45]                        # zone box on the spot, z from the table
-    bracket_bay: {offset: [0.0, -0.115], pitch: 0.06, count: 4}  # where brackets are put down (clear of a panel on the cradle)
+    zone: [0.26, 0.32, 0.45]                        # zone box on the spot, z from the table
+    bracket_bay: {offset: [0.0, -0.145], pitch: 0.065, count: 4}  # where brackets are put down (the gripper clear of an 8 in panel on the cradle)
   object_area:
     pose: {xyz: [0.62, 0.0, 0.75], rpy: [0, 0, 0]}
     upside_down: true                               # the table is built on its top

@@ -8,6 +8,7 @@ and warnings to stderr.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -241,6 +242,13 @@ def _add_motion(sub, common: _Parser) -> None:
         action="store_true",
         help="plan every operation again, ignoring and not filling the motion cache "
         "($COASSEMBLY_CACHE, else $XDG_CACHE_HOME/coassembly/motion)",
+    )
+    m.add_argument(
+        "--jobs",
+        type=_positive,
+        default=None,
+        metavar="N",
+        help="plan in N worker processes (default: one per core; the results are the same)",
     )
     m.add_argument("--design", type=_positive, default=None, metavar="N")
     m.set_defaults(run=_cmd_motion)
@@ -787,7 +795,14 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
         progress.say(f"{task.name}: recipe {recipe.id} ({k} of {len(recipes)}): planning")
         try:
             s = survey(
-                task, design, scene, recipe, progress.say, cache=cache, anchors=report.anchors
+                task,
+                design,
+                scene,
+                recipe,
+                progress.say,
+                cache=cache,
+                anchors=report.anchors,
+                jobs=args.jobs or os.cpu_count() or 1,
             )
         except StorageLayoutError as exc:  # well formed, but this cell cannot hold the parts
             return _not_built(args, task, report, f"cannot be built in this cell: {exc}")

@@ -8,8 +8,11 @@ tool, moving along its own +z, reaches the grasp from its approach pose.
   approaching from the angle psi about the axis (psi = 0 comes from the dowel's +x);
   ``end_top_<roll>`` / ``end_bottom_<roll>`` hold it by one end, along the axis.
 - **panel**: ``edge_<+x|-x|+y|-y>_<u>`` holds an edge between the fingers (they close
-  along the panel normal, one finger on each face), u along the edge. A 1/8" panel
-  lying flat on a table cannot be taken this way: stand it in a rack or raise it.
+  along the panel normal, one finger on each face), u along the edge, the tool
+  ``PANEL_EDGE_DEPTH`` in from the edge; ``edge_<...>_<u>_shallow`` holds it
+  ``PANEL_SHALLOW_DEPTH`` in, last, for a narrow panel on a cradle (the finger under it
+  stays clear of the rib). A 1/8" panel lying flat on a table cannot be taken this way:
+  stand it in a rack or raise it.
 - **bracket**: ``socket_<roll>`` closes on the socket tube just below the upper mouth,
   approaching along the socket axis (the tool points down when the bracket rests).
 
@@ -37,6 +40,7 @@ from tmp.motion.urdf import RG2, GripperModel
 FINGER_CLEARANCE = 0.010  # m, each side, when the fingers open around a part
 DOWEL_END_DEPTH = 0.020  # m from the dowel's end to the TCP in an end grasp
 PANEL_EDGE_DEPTH = 0.012  # m from the panel's edge to the TCP
+PANEL_SHALLOW_DEPTH = 0.007  # m: the shallow edge grasps (the pads still cover 7 mm of each face)
 SOCKET_DEPTH = 0.008  # m from a bracket's upper mouth to the TCP
 DOWEL_SIDE_HEIGHTS = (0.0, -0.04, 0.04)  # m along the axis
 DOWEL_SIDE_ANGLES = tuple(range(0, 360, 45))  # deg about the axis
@@ -95,16 +99,18 @@ def grasps(spec: ComponentSpec, gripper: GripperModel = RG2) -> tuple[Grasp, ...
     elif spec.shape == "panel":
         x, y, t = spec.size
         edges = (("+y", (0, 1), x), ("-y", (0, -1), x), ("+x", (1, 0), y), ("-x", (-1, 0), y))
-        for label, (nx, ny), edge_length in edges:
-            for u in (0.0, -edge_length / 4, edge_length / 4):
-                along = (-ny, nx, 0.0)
-                origin = (
-                    nx * (x / 2 - PANEL_EDGE_DEPTH) + along[0] * u,
-                    ny * (y / 2 - PANEL_EDGE_DEPTH) + along[1] * u,
-                    0.0,
-                )
-                pose = frame_from_axes(origin, along, (-nx, -ny, 0.0))
-                out.append(_grasp(f"edge_{label}_{round(u * 1000)}", pose, t, gripper))
+        for depth, suffix in ((PANEL_EDGE_DEPTH, ""), (PANEL_SHALLOW_DEPTH, "_shallow")):
+            for label, (nx, ny), edge_length in edges:
+                for u in (0.0, -edge_length / 4, edge_length / 4):
+                    along = (-ny, nx, 0.0)
+                    origin = (
+                        nx * (x / 2 - depth) + along[0] * u,
+                        ny * (y / 2 - depth) + along[1] * u,
+                        0.0,
+                    )
+                    pose = frame_from_axes(origin, along, (-nx, -ny, 0.0))
+                    name = f"edge_{label}_{round(u * 1000)}{suffix}"
+                    out.append(_grasp(name, pose, t, gripper))
     else:
         site = spec.socket
         assert site is not None

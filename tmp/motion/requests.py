@@ -5,10 +5,11 @@ puts the parts where the operation finds them (its context), builds the
 :class:`tmp.motion.plan.Request` and plans it:
 
 - **transfer to a spot**: every part in storage; the body goes onto the spot's cradle
-  (turned or not);
+  (turned or not), its own brackets waiting in the bay, in the fullest cell
+  (:meth:`Cell.fullest`: every other spot and its bay full, the object complete);
 - **transfer of a bracket to a spot's bay**: its host's body on the cradle, the host's
   other brackets in their bay places; the bracket goes to its own place
-  (:func:`tmp.motion.layout.bay_index`);
+  (:func:`tmp.motion.layout.bay_index`); in the fullest cell too;
 - **transfer of the anchor**: onto the pedestal, the object area empty;
 - **transfer of a bracket to the object's bay**: the anchor in place, its other
   brackets in their places;
@@ -56,6 +57,7 @@ from tmp.motion.transforms import Transform, inverse, rot_z, rows
 SUPPORT_GAP = 0.001  # m: a body this close to a part at rest supports it or mates with it
 FROM_ABOVE = math.cos(math.radians(30))  # a storage grasp's tool points down within 30 deg
 DOWN = (0.0, 0.0, -1.0)
+TURNS_STOOD_IN = (0, 180)  # deg: an element at another spot stands in at both turns
 MOVE_GRASPS = 8  # a move tries at most this many grasps, the most downward first
 
 
@@ -81,9 +83,14 @@ class Cell:
         self.unit_of = {c: u.body for u in self.units.values() for c in u.components}
         self.world_from_object = geometry.world_from_object(self.cell.object_area)
         # The bulkiest element that may stand at a spot: what every other spot holds
-        # while a part is transferred to one (a full cell, :meth:`fullest`).
+        # while a part is transferred to one (the fullest cell, :meth:`fullest`).
         movable = [b for b in self.units if at_spots is None or b in at_spots]
         self.bulkiest = max(movable, key=self._volume, default=None)
+        # ... and the bulkiest bracket hosted at a spot: what every other spot's bay holds.
+        at_spot_brackets = [x for b in movable for x in self.units[b].brackets]
+        self.bulkiest_bracket = max(
+            at_spot_brackets, key=lambda x: float(np.prod(self.geo.spec(x).size)), default=None
+        )
         self._static: str | None = None  # the key's static part, once a cache asks
 
     # -- where parts are --------------------------------------------------------------
@@ -104,21 +111,45 @@ class Cell:
         )
 
     @contextlib.contextmanager
-    def fullest(self, spot: str) -> Iterator[tuple[str, ...]]:
-        """A full cell for a transfer to ``spot``: storage full (as it is), every other
-        spot holding the bulkiest element that may stand at a spot (unturned), and the
-        complete object in the object area, as stand-in bodies (``ghost:...``) taken
-        out on the way out. Yields the context's description for the key. Not every
-        plan's cell is within it (another element's shape, a turn, brackets in another
-        spot's bay)."""
+    def fullest(self, spot: str, body: str | None = None) -> Iterator[tuple[str, ...]]:
+        """The fullest cell for a transfer to ``spot``, the most any plan has there:
+        storage full (as it is); every other spot holding the bulkiest element that may
+        stand at a spot, unturned and turned (its hosted brackets at either end), and
+        its bay's every place holding the bulkiest bracket; with ``body`` (a transfer
+        onto the cradle), the destination's bay holding that body's own brackets (a
+        bracket may come before its host); the complete object in the object area. As
+        stand-in bodies (``ghost:...``) taken out on the way out. Yields the context's
+        description for the key."""
         with self.sim.scratch():
             told: list[str] = []
+            others = [s.name for s in self.cell.build_spots if s.name != spot]
             if self.bulkiest is not None:
                 unit = self.units[self.bulkiest]
-                for other in (s.name for s in self.cell.build_spots if s.name != spot):
-                    for n, spec, m in element_at_spot(self.geo, unit, self.cell, other, 0.0):
-                        self.sim.add_part(f"ghost:{other}:{n}", spec, m)
+                for other in others:
+                    for turn in TURNS_STOOD_IN:
+                        at = element_at_spot(self.geo, unit, self.cell, other, math.radians(turn))
+                        for n, spec, m in at:
+                            self.sim.add_part(f"ghost:{other}:{turn}:{n}", spec, m)
                     told.append(f"{other}:{self.bulkiest}")
+            if self.bulkiest_bracket is not None:
+                spec = self.geo.spec(self.bulkiest_bracket)
+                for other in others:
+                    frame = self.cell.spot(other).pose.matrix
+                    for i, m in enumerate(
+                        bracket_bay_poses(frame, self.cell.spot_fixture.bracket_bay, spec)
+                    ):
+                        self.sim.add_part(f"ghost:{other}:bay{i}", spec, m)
+                    told.append(f"{other}:bay:{self.bulkiest_bracket}")
+            if body is not None and self.units[body].brackets:
+                frame = self.cell.spot(spot).pose.matrix
+                unit = self.units[body]
+                for bracket in unit.brackets:
+                    spec = self.geo.spec(bracket)
+                    places = bracket_bay_poses(frame, self.cell.spot_fixture.bracket_bay, spec)
+                    self.sim.add_part(
+                        f"ghost:{spot}:{bracket}", spec, places[bay_index(unit, bracket)]
+                    )
+                told.append(f"{spot}:bay:{','.join(unit.brackets)}")
             for unit in self.units.values():
                 for n, spec, m in element_in_object(self.geo, unit, self.world_from_object):
                     self.sim.add_part(f"ghost:object:{n}", spec, m)
@@ -196,9 +227,9 @@ class Cell:
         return payload, pick
 
     def transfer_to_spot(self, part: str, spot: str, turn: int = 0) -> MotionResult:
-        """A structural body from storage onto a spot's cradle, in a full cell
+        """A structural body from storage onto a spot's cradle, in the fullest cell
         (:meth:`fullest`)."""
-        with self.fullest(spot) as context:
+        with self.fullest(spot, part) as context:
             return self._transfer_to_spot(part, spot, turn, context)
 
     def _transfer_to_spot(
@@ -222,7 +253,7 @@ class Cell:
 
     def transfer_to_bay(self, bracket: str, spot: str, turn: int = 0) -> MotionResult:
         """A bracket from storage to its place in a spot's bay, its host and the host's
-        other brackets there, in a full cell (:meth:`fullest`); or to the
+        other brackets there, in the fullest cell (:meth:`fullest`); or to the
         object's bay, beside the anchor alone (the object's state is a later issue)."""
         if spot == "object":
             return self._transfer_to_bay(bracket, spot, turn, ())
@@ -337,7 +368,7 @@ class Cell:
         with self.placed({**standing, **at_spot}):
             support = self.touching(names)
             pick = Rest(rows(world_from_body), DOWN, self._lift_clear(names, support), support)
-            candidates = _all_grasps(self.geo.spec(body), world_from_body)
+            candidates = _all_grasps(self.geo.spec(body), world_from_body, in_object[body])
             world_dir = self.world_from_object[:3, :3] @ np.asarray(direction)
             return self._plan(
                 key,
@@ -395,9 +426,16 @@ class Cell:
         return tuple(float(v) for v in first), ""
 
 
-def _all_grasps(spec, world_from_part: Transform) -> tuple[Grasp, ...]:
-    """A spot's grasps: those from above first (the tool's z most downward)."""
-    gs = list(grasps(spec))
-    gs.sort(key=lambda g: float((np.asarray(world_from_part) @ g.matrix)[2, 2]))
-    down = [g for g in gs if (np.asarray(world_from_part) @ g.matrix)[2, 2] <= 0.0]
-    return tuple(down[:MOVE_GRASPS])
+def _all_grasps(spec, world_from_part: Transform, world_from_place: Transform) -> tuple[Grasp, ...]:
+    """A move's grasps: none from below at the spot; those from above there first (the
+    tool's z most downward), then, among equals, those most from above at the place
+    (a panel flat on its cradle is held by an edge whatever its grasp, but only the
+    edge on top in the object keeps the wrist above it)."""
+    pick, place = np.asarray(world_from_part), np.asarray(world_from_place)
+
+    def down(at: np.ndarray, g: Grasp) -> float:
+        return round(float((at @ g.matrix)[2, 2]), 3)  # rounded: float noise is no preference
+
+    ok = [g for g in grasps(spec) if down(pick, g) <= 0.0]
+    ok.sort(key=lambda g: (down(pick, g), down(place, g)))
+    return tuple(ok[:MOVE_GRASPS])

@@ -6,9 +6,11 @@ onto the pedestal; each bracket's transfer to its host's bay at each spot and, f
 anchor's brackets, to the object's bay; each element's move from each spot, with its
 retreat when the robot holds it (``fixtures_hold: false``). An element's turn on its
 cradle is one choice for its transfer, its brackets and its move: the first of 0 and
-180 degrees for which both its transfer and its move work. A move's context is one
-neighbour in place, the first in recipe order (the optimistic context of the
-motion-schedule loop).
+180 degrees for which both its transfer and its move work. A move's context is the
+fewest elements it can join (:func:`move_context`: a neighbour, and with one possible
+anchor the chain from the anchor to it), the optimistic context of the motion-schedule
+loop. Transfers to a spot or a bay are planned in the fullest cell
+(:meth:`tmp.motion.requests.Cell.fullest`).
 
 :func:`survey_document` turns a :class:`Survey` into the JSON document
 (``docs/motion.md``), :func:`survey_table` into the summary table, and
@@ -17,8 +19,12 @@ motion-schedule loop).
 
 from __future__ import annotations
 
+import contextlib
+import multiprocessing
+import signal
 import statistics
-from collections.abc import Callable, Sequence
+import sys
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -37,6 +43,7 @@ from tmp.motion.plan import trajectory
 from tmp.motion.requests import Cell
 from tmp.motion.results import MotionResult
 from tmp.motion.sim import Simulation
+from tmp.motion.storage import layout_storage
 from tmp.scene import Scene
 
 TURNS = (0, 180)
@@ -68,6 +75,7 @@ def survey(
     progress: Callable[[str], None] | None = None,
     cache: MotionCache | None = None,
     anchors: Sequence[str] | None = None,
+    jobs: int = 1,
 ) -> Survey:
     """Every robot operation of ``recipe`` (module docstring), planned in ``scene``;
     with ``cache``, each operation planned once (:mod:`tmp.motion.cache`).
@@ -75,43 +83,178 @@ def survey(
     ``anchors``, the elements the fixture can hold (:mod:`tmp.motion.anchors`; None:
     any), leave out what no plan asks for: the pedestal transfer of an element that
     cannot be the anchor, the object's bay for its brackets, and the spot operations of
-    an element that is the only possible anchor (it is never moved)."""
+    an element that is the only possible anchor (it is never moved).
+
+    ``jobs`` > 1 plans in that many worker processes, each with its own simulation.
+    Every request is planned on its own (its own seed, the parts put back after it),
+    so the results do not depend on ``jobs``: the elements' operations first (a
+    bracket's transfer to a spot waits for its host's turn there), then the brackets'."""
     say = progress or (lambda _m: None)
     cell = load_workcell(scene)
     geo = object_geometry(task, design)
     hold = not cell.fixtures_hold
     spots = tuple(s.name for s in cell.build_spots)
-    out: list[tuple[str, MotionResult]] = []
     bodies = [u.body for u in geo.units(recipe)]
     anchor_ok = {b: anchors is None or b in anchors for b in bodies}
-    moved = {b: anchors is None or tuple(anchors) != (b,) for b in bodies}
-    with Simulation(cell) as sim:
-        world = Cell(sim, geo, recipe, cache=cache, at_spots=[b for b in bodies if moved[b]])
+    moved = [b for b in bodies if anchors is None or tuple(anchors) != (b,)]
+    setup = _Setup(task, design, scene, recipe, None if cache is None else str(cache.root), moved)
+    layout_storage(geo.parts, cell.storage)  # a cell that cannot hold the parts fails here
+    with contextlib.ExitStack() as stack:
+        # The workers are forked before this call opens a simulation of its own.
+        pool = stack.enter_context(_pool(setup, jobs)) if jobs > 1 else None
+        sim = stack.enter_context(Simulation(cell))
+        world = Cell(sim, geo, recipe, cache=cache, at_spots=moved)
         neighbours = element_neighbours(world)
-        turns: dict[tuple[str, str], int] = {}
-        for body in world.units:
-            for spot in spots if moved[body] else ():
-                turn, found = _element_at(world, body, spot, neighbours[body][:1], hold, say)
-                turns[(body, spot)] = turn
-                out += found
+        unit_of = dict(world.unit_of)
+        base = tuple(tuple(float(v) for v in row) for row in sim.world_from_base)
+        contexts = {b: move_context(neighbours, b, anchors) for b in moved}
+        elements = [
+            ("element", (b, spot, contexts[b], hold))
+            for b in bodies
+            for spot in (spots if b in moved else ())
+        ] + [("anchor", (b,)) for b in bodies if anchor_ok[b]]
+        run = _Runner(pool, world, cache).run
+        found = dict(zip(elements, run(elements, say), strict=True))
+        turns = {(a[0], a[1]): found[(k, a)][0] for k, a in elements if k == "element"}
+        out: list[tuple[str, MotionResult]] = []
+        for body in bodies:
+            for spot in spots if body in moved else ():
+                out += found[("element", (body, spot, contexts[body], hold))][1]
             if anchor_ok[body]:
-                out.append((ids.transfer_op(body, ids.OBJECT), world.transfer_anchor(body)))
+                out.append((ids.transfer_op(body, ids.OBJECT), found[("anchor", (body,))]))
             say(f"{task.name}: {body}: its transfers and moves planned")
+        brackets = []
         for bracket, host in recipe.hosts:
-            body = world.unit_of[host]
-            op = ids.transfer_op(bracket, ids.at_host(host, ids.SPOT))
-            for spot in spots if moved[body] else ():
-                out.append((op, world.transfer_to_bay(bracket, spot, turns[(body, spot)])))
+            body = unit_of[host]
+            for spot in spots if body in moved else ():
+                op = ids.transfer_op(bracket, ids.at_host(host, ids.SPOT))
+                brackets.append((op, ("bay", (bracket, spot, turns[(body, spot)]))))
             if anchor_ok[body]:
                 into = ids.transfer_op(bracket, ids.at_host(host, ids.OBJECT))
-                out.append((into, world.transfer_to_bay(bracket, ids.OBJECT)))
-            say(f"{task.name}: {bracket}: its transfers planned")
-        hosted = tuple(
-            (body, tuple(b for b, h in recipe.hosts if world.unit_of[h] == body))
-            for body in world.units
-        )
-        base = tuple(tuple(float(v) for v in row) for row in sim.world_from_base)
+                brackets.append((into, ("bay", (bracket, ids.OBJECT, 0))))
+        out += zip([op for op, _j in brackets], run([j for _op, j in brackets], say), strict=True)
+        say(f"{task.name}: the brackets' transfers planned")
+    hosted = tuple(
+        (body, tuple(b for b, h in recipe.hosts if unit_of[h] == body)) for body in bodies
+    )
     return Survey(task.name, recipe.id, tuple(out), cell, base, hosted, spots, hold)
+
+
+def instance_count(
+    task: Task, design: Design, scene: Scene, recipe: Recipe, anchors: Sequence[str] | None
+) -> int:
+    """How many operation instances :func:`survey` plans for ``recipe`` (its entries),
+    without planning any: for a task too large to plan, or one this cell cannot hold."""
+    cell = load_workcell(scene)
+    units = object_geometry(task, design).units(recipe)
+    unit_of = {c: u.body for u in units for c in u.components}
+    spots, per_spot = len(cell.build_spots), 3 if not cell.fixtures_hold else 2
+    moved = {u.body: anchors is None or tuple(anchors) != (u.body,) for u in units}
+    holds = {u.body: anchors is None or u.body in anchors for u in units}
+    n = sum(spots * per_spot * moved[b] + holds[b] for b in moved)
+    return n + sum(spots * moved[unit_of[h]] + holds[unit_of[h]] for _x, h in recipe.hosts)
+
+
+@dataclass(frozen=True)
+class _Setup:
+    """What a worker needs to build its own simulation of the survey's cell."""
+
+    task: Task
+    design: Design
+    scene: Scene
+    recipe: Recipe
+    cache_root: str | None
+    at_spots: Sequence[str]
+
+
+_WORLD: Cell | BaseException | None = None  # a worker's cell, or why it has none
+_STACK = contextlib.ExitStack()  # a worker's simulation, open for the worker's life
+
+
+def _start_worker(setup: _Setup) -> None:
+    """A worker's own simulation; Ctrl-C is the parent's to handle. A failure is kept
+    for the first job to raise (a pool whose initializer raises starts workers forever)."""
+    global _WORLD
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        sim = _STACK.enter_context(Simulation(load_workcell(setup.scene)))
+        cache = None if setup.cache_root is None else MotionCache(setup.cache_root)
+        geo = object_geometry(setup.task, setup.design)
+        _WORLD = Cell(sim, geo, setup.recipe, cache=cache, at_spots=setup.at_spots)
+    except Exception as exc:  # noqa: BLE001 - raised again by the first job
+        _WORLD = exc
+
+
+def _run_job(job: tuple[str, tuple]) -> tuple[Any, list[str], tuple[int, int, int, int]]:
+    """One job in this worker's cell: its result, its progress lines, the cache counts."""
+    if isinstance(_WORLD, BaseException):
+        raise _WORLD
+    assert _WORLD is not None
+    return _job(_WORLD, job)
+
+
+def _job(world: Cell, job: tuple[str, tuple]) -> tuple[Any, list[str], tuple[int, int, int, int]]:
+    """Plan one job: an element at a spot (its turn and operations), an anchor's
+    transfer, or a bracket's transfer to a bay; with its progress lines and the cache's
+    (hits, misses, rejected, stores) it took."""
+    c = world.cache
+    before = (c.hits, c.misses, c.rejected, c.stores) if c is not None else (0, 0, 0, 0)
+    lines: list[str] = []
+    kind, args = job
+    result: Any
+    if kind == "element":
+        body, spot, context, hold = args
+        result = _element_at(world, body, spot, context, hold, lines.append)
+    elif kind == "anchor":
+        result = world.transfer_anchor(args[0])
+    else:
+        bracket, spot, turn = args
+        result = world.transfer_to_bay(bracket, spot, turn)
+    after = (c.hits, c.misses, c.rejected, c.stores) if c is not None else (0, 0, 0, 0)
+    counts = (
+        after[0] - before[0],
+        after[1] - before[1],
+        after[2] - before[2],
+        after[3] - before[3],
+    )
+    return result, lines, counts  # type: ignore[return-value]
+
+
+@contextlib.contextmanager
+def _pool(setup: _Setup, jobs: int) -> Iterator[Any]:
+    """``jobs`` worker processes, each with its own simulation; ended at once on the way
+    out (Ctrl-C included: the workers ignore it, the parent ends them)."""
+    method = "fork" if sys.platform == "linux" else "spawn"  # fork: no re-import of main
+    pool = multiprocessing.get_context(method).Pool(jobs, _start_worker, (setup,))
+    try:
+        yield pool
+    finally:
+        pool.terminate()
+        pool.join()
+
+
+class _Runner:
+    """Runs jobs in this process's ``world`` or in ``pool``: results in the jobs' order,
+    progress lines as they come, the workers' cache counts added to ``cache``'s."""
+
+    def __init__(self, pool: Any, world: Cell, cache: MotionCache | None) -> None:
+        self.pool, self.world, self.cache = pool, world, cache
+
+    def run(self, jobs: Sequence[tuple[str, tuple]], say: Callable[[str], None]) -> list:
+        if self.pool is None:
+            return [self._took(_job(self.world, j), say) for j in jobs]
+        return [self._took(d, say) for d in self.pool.imap(_run_job, jobs)]
+
+    def _took(self, done: tuple[Any, list[str], tuple[int, int, int, int]], say) -> Any:
+        result, lines, counts = done
+        for line in lines:
+            say(line)
+        if self.cache is not None and self.pool is not None:
+            self.cache.hits += counts[0]
+            self.cache.misses += counts[1]
+            self.cache.rejected += counts[2]
+            self.cache.stores += counts[3]
+        return result
 
 
 def _element_at(
@@ -153,6 +296,34 @@ def element_neighbours(world: Cell) -> dict[str, list[str]]:
             out[a].append(b)
             out[b].append(a)
     return {k: sorted(set(v), key=order.index) for k, v in out.items()}
+
+
+def move_context(
+    neighbours: dict[str, list[str]], body: str, anchors: Sequence[str] | None
+) -> tuple[str, ...]:
+    """The elements in the object when ``body`` moves in, at the fewest: its first
+    neighbour (which may be the anchor) when any element may be; with one possible
+    anchor, the anchor and the shortest chain of elements from it to a neighbour of
+    ``body`` (just the anchor when it is one), since the anchor is always there."""
+    if anchors is None or len(anchors) != 1 or not neighbours[body]:
+        return tuple(neighbours[body][:1])
+    anchor = anchors[0]
+    came: dict[str, str | None] = {anchor: None}
+    frontier = [anchor]
+    while frontier:
+        step: list[str] = []
+        for a in frontier:
+            if a in neighbours[body]:
+                chain = [a]
+                while (before := came[chain[-1]]) is not None:
+                    chain.append(before)
+                return tuple(reversed(chain))
+            for b in neighbours[a]:
+                if b != body and b not in came:
+                    came[b] = a
+                    step.append(b)
+        frontier = step
+    return tuple(neighbours[body][:1])  # not joined to the anchor: the optimistic one
 
 
 def why_not_carried_out(s: Survey, anchors: Sequence[str] | None = None) -> str:

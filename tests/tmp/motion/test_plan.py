@@ -429,21 +429,39 @@ def test_a_dowel_turned_on_its_cradle_is_picked_turned_from_storage(world):
 
 def test_the_fullest_context_stands_in_for_every_plan_and_goes_away(world, transfer):
     """While a part is transferred to a spot, every other spot holds the bulkiest
-    element and the object area the complete object, as stand-in bodies taken out
-    afterwards; the transfer's key names that context."""
+    element at both turns and a full bay of the bulkiest bracket, the destination's bay
+    the part's own brackets, and the object area the complete object, as stand-in
+    bodies taken out afterwards; the transfer's key names that context."""
     before = set(world.sim.bodies)
     with world.fullest(SPOT) as context:
         ghosts = {n for n in world.sim.bodies if n.startswith("ghost:")}
-        others = {s.name for s in world.cell.build_spots} - {SPOT}
-        assert context == (*(f"{s}:{world.bulkiest}" for s in sorted(others)), "object:complete")
+        others = sorted({s.name for s in world.cell.build_spots} - {SPOT})
+        assert context == (
+            *(f"{s}:{world.bulkiest}" for s in others),
+            *(f"{s}:bay:{world.bulkiest_bracket}" for s in others),
+            "object:complete",
+        )
         every_part = {n for u in world.units.values() for n in (*u.components, *u.brackets)}
         assert {f"ghost:object:{n}" for n in every_part} <= ghosts
         bulk = world.units[world.bulkiest]
         for s in others:
-            assert {f"ghost:{s}:{n}" for n in (*bulk.components, *bulk.brackets)} <= ghosts
+            for turn in (0, 180):
+                names = (*bulk.components, *bulk.brackets)
+                assert {f"ghost:{s}:{turn}:{n}" for n in names} <= ghosts
+            count = world.cell.spot_fixture.bracket_bay.count
+            assert {f"ghost:{s}:bay{i}" for i in range(count)} <= ghosts
         # The stand-ins are where they say: the object's at their places in it.
         name = next(iter(world.units))
         placed = world.unit_in_object(world.units[name])[name]
         assert np.allclose(world.sim.pose(f"ghost:object:{name}"), placed)
+        turned = world.unit_at_spot(bulk, others[0], 180)[world.bulkiest]
+        assert np.allclose(world.sim.pose(f"ghost:{others[0]}:180:{world.bulkiest}"), turned)
     assert set(world.sim.bodies) == before
     assert transfer.key.context == context
+    # A body's transfer onto the cradle: its own brackets may wait in the bay already.
+    host = next(b for b, u in world.units.items() if u.brackets)
+    own = world.units[host].brackets
+    with world.fullest(SPOT, host) as context:
+        assert f"{SPOT}:bay:{','.join(own)}" in context
+        assert {f"ghost:{SPOT}:{x}" for x in own} <= set(world.sim.bodies)
+    assert set(world.sim.bodies) == before

@@ -12,7 +12,15 @@ import pytest
 from tmp.cli import main
 from tmp.motion.cell import load_workcell
 from tmp.motion.results import MotionKey, MotionResult, MotionStatus
-from tmp.motion.survey import Survey, why_not_carried_out
+from tmp.motion.survey import (
+    Survey,
+    instance_count,
+    move_context,
+    survey,
+    survey_document,
+    why_not_carried_out,
+)
+from tmp.pipeline import default_recipe, load_design, load_scene_or_default
 
 ROOT = Path(__file__).resolve().parents[3]
 SPOTS = ("spot_1", "spot_2")
@@ -153,3 +161,64 @@ def test_a_bad_fixture_is_one_line_before_any_summary(
 def test_samples_are_per_second(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["motion", str(ROOT / "tasks" / "table.yaml"), "--samples", "0", "-q"]) == 2
     assert "--samples: expected a positive number of samples per second" in capsys.readouterr().err
+
+
+# -- what the survey plans, and in which context ----------------------------------------
+
+
+def test_a_move_joins_the_fewest_elements_and_the_anchor_is_always_there() -> None:
+    """With one possible anchor, a move's context is the chain from the anchor to a
+    neighbour of the element (the shelf's lower dowel joins the upper one on the top);
+    with any anchor possible, the element's first neighbour."""
+    n = {
+        "P_top": ["D_up"],
+        "D_up": ["P_low", "P_top", "D_low"],
+        "P_low": ["D_up", "D_low"],
+        "D_low": ["P_low", "D_up"],
+    }
+    assert move_context(n, "D_up", ("P_top",)) == ("P_top",)
+    assert move_context(n, "D_low", ("P_top",)) == ("P_top", "D_up")
+    assert move_context(n, "P_low", ("P_top",)) == ("P_top", "D_up")
+    assert move_context(n, "D_up", None) == ("P_low",)
+    assert move_context(n, "D_up", ("P_top", "P_low")) == ("P_low",)
+
+
+def test_the_instances_of_the_tables_default_recipe_are_counted_without_planning() -> None:
+    """The table's default recipe, P the only anchor (never moved): P onto the pedestal
+    and T1 into the object's bay (2); each of the 4 legs, at 3 spots, transferred,
+    moved and retreated (36); its brackets, 3 T and 4 F, into a bay at 3 spots (21)."""
+    task, design = load_design(ROOT / "tasks" / "table.yaml")
+    scene = load_scene_or_default(None)
+    recipe = default_recipe(task, design, scene)
+    assert instance_count(task, design, scene, recipe, ("P",)) == 2 + 36 + 21
+    # Any anchor: every element also onto the pedestal, every bracket into its bay there,
+    # and P at the spots too (its transfer, move and retreat, T1 at 3 spots).
+    assert instance_count(task, design, scene, recipe, None) == 59 + 4 + 7 + 9 + 3
+
+
+def test_the_jobs_option_is_a_positive_count(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["motion", str(ROOT / "tasks" / "table.yaml"), "--jobs", "0", "-q"]) == 2
+    assert "--jobs: expected a whole number >= 1" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_worker_processes_plan_the_same_operations(tmp_path: Path) -> None:
+    """The table's survey in a cell of one spot, in this process and in two workers:
+    the same operations, statuses, durations and paths (compute times aside)."""
+    text = (ROOT / "scenes" / "default.yaml").read_text()
+    lines = [
+        ln for ln in text.splitlines() if "name: spot_1" not in ln and "name: spot_3" not in ln
+    ]
+    path = tmp_path / "one_spot.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    scene = load_scene_or_default(path)
+    task, design = load_design(ROOT / "tasks" / "table.yaml")
+    recipe = default_recipe(task, design, scene)
+    docs = []
+    for jobs in (1, 2):
+        doc = survey_document(survey(task, design, scene, recipe, anchors=("P",), jobs=jobs), 50)
+        for e in doc["operations"]:
+            e.pop("compute")
+        docs.append(doc)
+    assert len(docs[0]["operations"]) == instance_count(task, design, scene, recipe, ("P",))
+    assert docs[0] == docs[1]
