@@ -11,6 +11,7 @@ import pytest
 
 from tmp.cli import main
 from tmp.motion.cell import load_workcell
+from tmp.motion.kinematics import fk
 from tmp.motion.results import MotionKey, MotionResult, MotionStatus
 from tmp.motion.survey import (
     Survey,
@@ -20,6 +21,7 @@ from tmp.motion.survey import (
     survey_document,
     why_not_carried_out,
 )
+from tmp.motion.urdf import RG2, flange_from_tool
 from tmp.pipeline import default_recipe, load_design, load_scene_or_default
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -92,7 +94,9 @@ def test_check_lists_the_anchors_the_fixture_holds(capsys: pytest.CaptureFixture
 def test_motion_of_the_table_within_its_limits(capsys: pytest.CaptureFixture[str]) -> None:
     """`coassembly motion tasks/table.yaml --json --samples 100`: every ok trajectory,
     re-sampled here, stays within the joint velocity and acceleration limits (finite
-    differences of the samples: averages, so never above the true peak)."""
+    differences of the samples: averages, so never above the true peak) and, inside the
+    collaborative region, the tool point within the TCP speed cap (forward kinematics of
+    the samples, independent of the timing's own check)."""
     code = main(["motion", str(ROOT / "tasks" / "table.yaml"), "--json", "--samples", "100", "-q"])
     doc = json.loads(capsys.readouterr().out)
     assert code == 0 and doc["carried_out"] is True  # BENCHMARKS.md: the table is built
@@ -100,6 +104,10 @@ def test_motion_of_the_table_within_its_limits(capsys: pytest.CaptureFixture[str
     amax = np.asarray(doc["limits"]["acceleration"])
     ok = [e for e in doc["operations"] if e["status"] == "ok"]
     assert ok and doc["anchors"]["anchors"] == ["P"]
+    base, tool = np.asarray(doc["world_from_base"]), flange_from_tool(RG2)
+    lo = np.asarray(doc["collaborative_region"]["min"])
+    hi = np.asarray(doc["collaborative_region"]["max"])
+    cap, capped = doc["collaborative_tcp_speed"], 0
     for e in ok:
         t = np.asarray(e["trajectory"]["t"])
         q = np.asarray(e["trajectory"]["q"])
@@ -109,6 +117,15 @@ def test_motion_of_the_table_within_its_limits(capsys: pytest.CaptureFixture[str
         mid = (t[1:] + t[:-1]) / 2
         a = np.diff(v, axis=0) / np.diff(mid)[:, None]
         assert np.all(np.abs(a) <= amax * (1 + 1e-3)), e["id"]
+        # The tool point's speed between two samples both inside the collaborative
+        # region (a chord: never faster than the true speed) keeps to the cap.
+        tcp = np.array([(base @ fk(row) @ tool)[:3, 3] for row in q])
+        inside = np.all((tcp >= lo) & (tcp <= hi), axis=1)
+        both = inside[1:] & inside[:-1]
+        speed = np.linalg.norm(np.diff(tcp, axis=0), axis=1) / np.diff(t)
+        assert np.all(speed[both] <= cap * (1 + 1e-3)), e["id"]
+        capped += int(both.sum())
+    assert capped > 0  # some samples are in the collaborative region
 
 
 @pytest.mark.parametrize(("name", "why"), [("console", "P_top_mid"), ("chair", "B: ")])
