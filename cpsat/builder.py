@@ -8,14 +8,16 @@ The encoding, in short:
 
 - an operation has ``present``, ``start`` and ``end``; each way of doing it (an option
   carried out by one set of agents) is an optional interval, exactly one of them
-  present when the operation is; with several ways, each interval has a start
-  variable of its own, tied to the operation's when its presence literal holds, since
-  optional intervals sharing variables made CP-SAT 9.15 report wrong optima;
+  present when the operation is, and present only when its option's guard holds;
+  with several ways, each interval has a start variable of its own, tied to the
+  operation's when its presence literal holds, since optional intervals sharing
+  variables made CP-SAT 9.15 report wrong optima;
 - each agent has a no-overlap over the intervals that use it;
-- in a zone, two operations done by agents of different kinds are kept apart by a
-  no-overlap of each such pair of their intervals (a joint operation is one
-  operation, so it never conflicts with itself); when each kind has a single agent,
-  no two operations of the zone may overlap, and one no-overlap over the zone says so;
+- a way is in the operation's zones and its option's; in a zone, two operations done
+  by agents of different kinds are kept apart by a no-overlap of each such pair of
+  their intervals (a joint operation is one operation, so it never conflicts with
+  itself); when each kind has a single agent, no two operations of the zone may
+  overlap, and one no-overlap over the zone's intervals says so;
 - a span is an interval on each resource it may use, exactly one present, tied to the
   first start and the last end of its operations, under a cumulative per resource.
 
@@ -27,8 +29,8 @@ for the schedule is that its times are multiples of the grain, which only a stri
 order ("``b`` starts before ``a`` ends", a false order literal) can notice.
 
 With ``explain=True`` every precedence, after-one-of rule, span and forbidden
-combination (and, with ``relax_guards``, every guarded operation's presence rule) also
-gets an enforcement literal, so that a solve with those literals as assumptions can
+combination (and, with ``relax_guards``, the presence rule and option guards of every
+operation that has either) also gets an enforcement literal, so that a solve with those literals as assumptions can
 name the items that make the model infeasible.
 """
 
@@ -63,7 +65,8 @@ Item = Operation | Precedence | AfterOneOf | Span | Forbidden
 
 @dataclass(frozen=True)
 class AltVar:
-    """One way of doing an operation: option ``option`` by ``agents``, ``length`` grains.
+    """One way of doing an operation: option ``option`` by ``agents``, ``length`` grains,
+    in ``zones`` (the operation's and the option's).
 
     Its interval has a start variable of its own, equal to the operation's start when
     this way is taken.
@@ -74,6 +77,7 @@ class AltVar:
     length: int
     present: cp_model.IntVar
     interval: cp_model.IntervalVar
+    zones: frozenset[str]
 
 
 @dataclass(frozen=True)
@@ -231,12 +235,14 @@ class Builder:
             self.orders[literal.name] = self._bool(f"order[{literal.name}]")
 
     def _operations(self) -> None:
-        """A present operation is done by exactly one agent set of one of its options."""
+        """A present operation is done by exactly one agent set of one of its options,
+        an option whose guard holds."""
         horizon = self.horizon
         for op in self.model.operations:
             present = self._bool(f"present[{op.id}]")
-            # A guard can conflict with order literals on its own, so it is relaxable.
-            relax = self.relax_guards and op.guard
+            # A guard can conflict with order literals on its own, so it is relaxable;
+            # so can option guards (every option's may fail while the operation is present).
+            relax = self.relax_guards and (op.guard or any(o.guard for o in op.options))
             enforce = self._enforcer(op, f"operation {op.id}") if relax else []
             self._all_of(present, op.guard, enforce)
             start = self._int(0, horizon, f"start[{op.id}]")
@@ -248,6 +254,7 @@ class Builder:
             ]
             alts = []
             for index, agents, length in ways:
+                option = op.options[index]
                 key = f"{op.id},{index},{'+'.join(agents)}"
                 if len(ways) == 1:
                     chosen = present
@@ -259,11 +266,16 @@ class Builder:
                     chosen = self._bool(f"alt[{key}]")
                     own_start = self._int(0, horizon, f"alt_start[{key}]")
                     self.cp.add(own_start == start).only_enforce_if(chosen)
+                if option.guard:
+                    # Taken only when its guard holds (with one way: present only then).
+                    lits = [self.literal(g) for g in option.guard]
+                    self.cp.add_bool_and(lits).only_enforce_if([chosen, *enforce])
                 interval = self.cp.new_optional_fixed_size_interval_var(
                     own_start, length, chosen, f"interval[{key}]"
                 )
                 self.cp.add(end == start + length).only_enforce_if(chosen)
-                alts.append(AltVar(index, agents, length, chosen, interval))
+                zones = frozenset(op.zones) | frozenset(option.zones)
+                alts.append(AltVar(index, agents, length, chosen, interval, zones))
             self.cp.add(sum(alt.present for alt in alts) == present)
             self.ops[op.id] = OpVar(present, start, end, tuple(alts))
 
@@ -284,21 +296,29 @@ class Builder:
         return {self._kind_of[a] for a in alt.agents}
 
     def _zones(self) -> None:
-        """In a zone, operations done by agents of different kinds never overlap."""
+        """In a zone, operations done by agents of different kinds never overlap.
+
+        A way is in a zone when its operation or its option names the zone, so each
+        member of a zone is the list of an operation's ways that are in it.
+        """
         for zone in self.model.zones:
-            members = [self.ops[op.id] for op in self.model.operations if zone in op.zones]
-            kinds = {kind for op in members for alt in op.alts for kind in self._kinds(alt)}
+            members = [
+                alts
+                for op in self.ops.values()
+                if (alts := [alt for alt in op.alts if zone in alt.zones])
+            ]
+            kinds = {kind for alts in members for alt in alts for kind in self._kinds(alt)}
             if all(self._kind_size[kind] == 1 for kind in kinds):
                 # One agent per kind: two operations in the zone share an agent or differ
                 # in kind, so none may overlap, and one global no-overlap says so strongly.
-                intervals = [alt.interval for op in members for alt in op.alts]
+                intervals = [alt.interval for alts in members for alt in alts]
                 if len(members) > 1:
                     self.cp.add_no_overlap(intervals)
                 continue
             for i, first in enumerate(members):
                 for second in members[i + 1 :]:
-                    for alt_a in first.alts:
-                        for alt_b in second.alts:
+                    for alt_a in first:
+                        for alt_b in second:
                             mixed = any(
                                 x != y for x in self._kinds(alt_a) for y in self._kinds(alt_b)
                             )

@@ -6,8 +6,17 @@ caller knows every choice and the value of every order literal, a serial schedul
 generation scheme finds one at once: operations are taken in a priority order that
 respects the precedences, each at the earliest time its agents, its zones and its
 span's resource allow, in any gap left by those before it; an operation that must
-follow another within a max lag is placed together with it. The result is a valid
+follow another within a max lag is placed together with it, and so is a chain of them
+(a move, the hold right after it, the retreat right after that; one that waits for
+another operation is placed once that one is, within its window). The result is a valid
 schedule or None, never optimal: use it as ``solve(..., hint=...)``.
+
+An operation is done only by options whose guard holds, in its zones and the option's.
+A choice that guards options (a transfer that lasts longer to the far build spot) may
+be left to the scheme: it is decided when the first operation whose options it guards
+is placed, by trying each of its options and keeping the one that ends that operation
+(then its chain) first, ties to the first; from then on it holds, and the spans it
+guards with it (one that started already must have had room then).
 
 Spans are kept within capacity conservatively: a span starts only when fewer spans
 than the capacity are open or end after that moment, since its own end is not known
@@ -23,8 +32,9 @@ import math
 import random
 from collections import defaultdict
 from collections.abc import Callable, Mapping, Sequence
+from itertools import product
 
-from cpsat.model import Guard, SchedulingModel
+from cpsat.model import Guard, SchedulingModel, Span
 from cpsat.params import cut
 from cpsat.schedule import ObjectiveResult, Schedule, ScheduledOperation, ScheduledSpan, SolveStatus
 from cpsat.time import to_seconds, to_ticks
@@ -38,8 +48,14 @@ def greedy_schedule(
 ) -> Schedule | None:
     """A schedule of ``model`` with these choices and order values, or None if the
     scheme gets stuck (a span with no room, without a present operation to start or
-    end it, or ending before it starts; a max-lag successor that waits for another
-    operation; an after-one-of rule with no candidate).
+    end it, or ending before it starts; a max-lag successor that cannot start within
+    its window; an after-one-of rule with no candidate; an operation with no option
+    whose guard holds; a choice left open that guards options and also an operation,
+    a precedence or an after-one-of rule).
+
+    A choice missing from ``choices`` that guards an option of a present operation
+    is decided by the scheme (module docstring) and reported in the schedule's
+    choices; any other missing choice takes no option (its literals are false).
 
     ``priority`` maps an operation id to a sort key: among the operations whose
     predecessors are placed, the least key goes first.
@@ -82,7 +98,7 @@ def improve_priorities(
     when the work that could fill a ten-second move comes in threes. Placing a little
     of that later work first closes the gap: the pair then starts once that work is
     done. So a step takes an idle gap of the busiest agent, the operation that ends it
-    (or, for a max-lag follower, the operation it follows), and one of the agent's
+    (or, for a max-lag follower, the first of its chain), and one of the agent's
     next GAP_REACH operations, and gives that operation and every predecessor keyed
     after it a key just ahead. Some of those steps (GAP_WAITS) instead key the operation
     that ends the gap, with its predecessors, just ahead of an operation that starts
@@ -97,7 +113,7 @@ def improve_priorities(
     reproducible unless it cuts.
     """
     shape = _Greedy(model, dict(choices), dict(orders))
-    leader = {f: op for op, followers in shape.follow.items() for f, _lo, _hi in followers}
+    leader = _leaders(shape.follow)
     ids = sorted(shape.ops)
     first = {o.id: (o.start, o.end) for o in start.operations}
     keys: dict[str, Key] = {op: first.get(op, (math.inf, math.inf)) for op in ids}
@@ -137,6 +153,20 @@ def improve_priorities(
             if s.makespan < (best.makespan or math.inf):
                 best = s
     return best
+
+
+def _leaders(follow: Mapping[str, list[tuple[str, int, int]]]) -> dict[str, str]:
+    """The operation that each max-lag follower is placed with: the first of its chain
+    (a retreat right after a hold right after a move is placed with the move)."""
+    parent = {f: op for op, followers in follow.items() for f, _lo, _hi in followers}
+    leaders = {}
+    for f in parent:
+        op, seen = f, {f}
+        while op in parent and parent[op] not in seen:
+            op = parent[op]
+            seen.add(op)
+        leaders[f] = op
+    return leaders
 
 
 def busiest_agent(s: Schedule) -> str | None:
@@ -192,8 +222,21 @@ def _pull(
             stack.extend(b for b, _lag in preds[o])
 
 
+Way = tuple[int, tuple[str, ...], int]
+"""A way of doing an operation: (option index, agents, ticks)."""
+
+Placement = tuple[str, Way, int]
+"""An operation placed: (id, way, start in ticks)."""
+
+
 class _Greedy:
-    """One run of the scheme, in integer ticks."""
+    """One run of the scheme, in integer ticks.
+
+    A choice that the caller leaves open and that guards a way (an agent option) of a
+    present operation is decided by :meth:`place`; :attr:`stuck` says that one of them
+    also guards an operation, a precedence or an after-one-of rule, which the scheme
+    cannot revisit once it has placed what they bind.
+    """
 
     def __init__(self, model: SchedulingModel, choices: dict[str, str], orders: dict[str, bool]):
         self.model = model
@@ -201,12 +244,25 @@ class _Greedy:
         self.orders = orders
         self.kind = {a.name: a.kind for a in model.agents}
         self.ops = {op.id: op for op in model.operations if self.holds_all(op.guard)}
+        self.options = {c.name: c.options for c in model.choices}
+        self.open = {
+            g.name
+            for op in self.ops.values()
+            for option in op.options
+            for g in option.guard
+            if g.option is not None and g.name in self.options and g.name not in choices
+        }
+        bound = [op.guard for op in model.operations] + [p.guard for p in model.precedences]
+        bound += [r.guard for r in model.after_one_of]
+        self.stuck = bool(self.open) and any(map(self.undecided, bound))
         self.preds: dict[str, list[tuple[str, int]]] = defaultdict(list)
         self.follow: dict[str, list[tuple[str, int, int]]] = defaultdict(list)  # max-lag
+        self.windows: dict[str, list[tuple[str, int]]] = defaultdict(list)  # (before, max lag)
         for p in model.precedences:
             if p.before in self.ops and p.after in self.ops and self.holds_all(p.guard):
                 if p.max_lag is not None:
                     self.follow[p.before].append((p.after, to_ticks(p.lag), to_ticks(p.max_lag)))
+                    self.windows[p.after].append((p.before, to_ticks(p.max_lag)))
                 self.preds[p.after].append((p.before, to_ticks(p.lag)))
         for o in model.orders:
             if orders.get(o.name) and o.before in self.ops and o.after in self.ops:
@@ -216,8 +272,15 @@ class _Greedy:
             for r in model.after_one_of
             if r.op in self.ops and self.holds_all(r.guard)
         ]
-        self.spans = [s for s in model.spans if self.holds_all(s.guard)]
+        self.spans: list[Span] = []
+        self.starts_of: dict[str, list[Span]] = {}  # the present spans each operation starts
+        self.set_spans()
         self.capacity = {r.name: r.capacity for r in model.resources}
+        lags = [lag for edges in self.preds.values() for _b, lag in edges]
+        self.longest_lag = max(lags + [lag for _op, _c, lag in self.any_of], default=0)
+        self.latest = 0  # the latest end placed
+        self._ways: dict[str, list[Way]] = {}
+        self._zones: dict[tuple[str, int], tuple[str, ...]] = {}
         self.busy: dict[str, list[tuple[int, int]]] = defaultdict(list)  # agent
         self.zone: dict[str, list[tuple[int, int, frozenset[str]]]] = defaultdict(list)
         self.done: dict[str, tuple[int, int, int, tuple[str, ...]]] = {}  # start, end, option
@@ -225,17 +288,48 @@ class _Greedy:
     def holds_all(self, guards: tuple[Guard, ...]) -> bool:
         return all(g.holds(self.choices, self.orders) for g in guards)
 
-    def ways(self, op_id: str) -> list[tuple[int, tuple[str, ...], int]]:
-        """(option, agents, ticks) for every way of doing an operation."""
-        return [
-            (i, agents, to_ticks(option.seconds))
-            for i, option in enumerate(self.ops[op_id].options)
-            for agents in self.model.agent_sets(option)
-        ]
+    def undecided(self, guards: tuple[Guard, ...]) -> bool:
+        """Whether a guard names a choice that the scheme has yet to decide."""
+        return any(g.option is not None and g.name in self.open for g in guards)
 
-    def fit(self, op_id: str, agents: tuple[str, ...], t: int, length: int) -> int:
-        """The earliest start from ``t`` with the agents and the zones free."""
+    def set_spans(self) -> None:
+        """The present spans: those whose guards hold, of those whose choices are all
+        decided; and which of them each operation starts."""
+        self.spans = [
+            s for s in self.model.spans if not self.undecided(s.guard) and self.holds_all(s.guard)
+        ]
+        self.starts_of = defaultdict(list)
+        for span in self.spans:
+            for op_id in span.start_ops:
+                self.starts_of[op_id].append(span)
+
+    def ways(self, op_id: str) -> list[Way]:
+        """(option, agents, ticks) for every way of doing an operation that its option's
+        guard allows (computed once for each operation, the guards evaluated each time)."""
+        if op_id not in self._ways:
+            self._ways[op_id] = [
+                (i, agents, to_ticks(option.seconds))
+                for i, option in enumerate(self.ops[op_id].options)
+                for agents in self.model.agent_sets(option)
+            ]
+        options = self.ops[op_id].options
+        if not any(option.guard for option in options):
+            return self._ways[op_id]
+        return [way for way in self._ways[op_id] if self.holds_all(options[way[0]].guard)]
+
+    def zones_of(self, op_id: str, option: int) -> tuple[str, ...]:
+        """The zones an operation occupies when done by its option ``option``."""
+        key = (op_id, option)
+        if key not in self._zones:
+            op = self.ops[op_id]
+            self._zones[key] = tuple(dict.fromkeys((*op.zones, *op.options[option].zones)))
+        return self._zones[key]
+
+    def fit(self, op_id: str, way: Way, t: int) -> int:
+        """The earliest start from ``t`` with the way's agents and zones free."""
+        option, agents, length = way
         kinds = frozenset(self.kind[a] for a in agents)
+        zones = self.zones_of(op_id, option)
         moved = True
         while moved:
             moved = False
@@ -243,22 +337,32 @@ class _Greedy:
                 for s, e in self.busy[a]:
                     if s < t + length and t < e:
                         t, moved = e, True
-            for z in self.ops[op_id].zones:
+            for z in zones:
                 for s, e, other in self.zone[z]:
                     if s < t + length and t < e and any(x != y for x in kinds for y in other):
                         t, moved = e, True
         return t
 
-    def put(self, op_id: str, way: tuple[int, tuple[str, ...], int], start: int) -> None:
+    def put(self, op_id: str, way: Way, start: int) -> None:
         option, agents, length = way
         self.done[op_id] = (start, start + length, option, agents)
         for a in agents:
             self.busy[a].append((start, start + length))
         kinds = frozenset(self.kind[a] for a in agents)
-        for z in self.ops[op_id].zones:
+        for z in self.zones_of(op_id, option):
             self.zone[z].append((start, start + length, kinds))
 
+    def unput(self, op_id: str) -> None:
+        """Undo the latest :meth:`put` (tentative placements are undone last first)."""
+        _start, _end, option, agents = self.done.pop(op_id)
+        for a in agents:
+            self.busy[a].pop()
+        for z in self.zones_of(op_id, option):
+            self.zone[z].pop()
+
     def run(self, priority: Callable[[str], tuple]) -> Schedule | None:
+        if self.stuck:
+            return None  # an open choice guards what the scheme places once and for all
         waiting = {op_id: len({b for b, _ in self.preds[op_id]}) for op_id in self.ops}
         needs_one = {op: cands for op, cands, _lag in self.any_of}
         if any(not c for c in needs_one.values()):
@@ -281,13 +385,14 @@ class _Greedy:
             _key, op_id = heapq.heappop(ready)
             if op_id in self.done:
                 continue
-            if not self.place(op_id):
+            placed = self.place(op_id)
+            if placed is None:
                 return None
-            for placed in [op_id, *(f for f, _lo, _hi in self.follow[op_id])]:
-                for nxt in after[placed]:
+            for done in placed:
+                for nxt in after[done]:
                     if nxt in self.done:
                         continue
-                    waiting[nxt] -= placed in {b for b, _ in self.preds[nxt]}
+                    waiting[nxt] -= done in {b for b, _ in self.preds[nxt]}
                     if not waiting[nxt] and (
                         nxt not in needs_one or any(c in self.done for c in needs_one[nxt])
                     ):
@@ -307,29 +412,36 @@ class _Greedy:
                 t = max(t, min(self.done[c][1] + lag for c in cands if c in self.done))
         return t
 
+    def pool(self, span: Span) -> tuple[int, list[int]]:
+        """The other present spans on ``span``'s resource that have started: how many
+        are still open (a present end operation is not placed), and the ends of the
+        others."""
+        resource = span.resources[0]
+        open_now, ends = 0, []
+        for other in self.spans:
+            if other is span or other.resources[0] != resource:
+                continue
+            if not any(o in self.done for o in other.start_ops):
+                continue
+            if any(o in self.ops and o not in self.done for o in other.end_ops):
+                open_now += 1
+            else:
+                ends.append(max(self.done[o][1] for o in other.end_ops if o in self.done))
+        return open_now, ends
+
     def span_floor(self, op_id: str, t: int) -> int | None:
         """The earliest start from ``t`` that the spans ``op_id`` starts allow."""
-        for span in self.spans:
-            if op_id not in span.start_ops:
-                continue
+        starts = self.starts_of.get(op_id, ())
+        opens = [s for s in starts if not any(o in self.done for o in s.start_ops)]
+        for span in starts:
             opened = [o for o in span.start_ops if o in self.done]
             if opened:
                 t = max(t, min(self.done[o][0] for o in opened))
                 continue
-            resource = span.resources[0]
-            open_now, ends = 0, []
-            for other in self.spans:
-                if other is span or other.resources[0] != resource:
-                    continue
-                started = [self.done[o][0] for o in other.start_ops if o in self.done]
-                if not started:
-                    continue
-                pending = [o for o in other.end_ops if o in self.ops and o not in self.done]
-                if pending:
-                    open_now += 1
-                else:
-                    ends.append(max(self.done[o][1] for o in other.end_ops if o in self.done))
-            room = self.capacity[resource] - 1 - open_now
+            open_now, ends = self.pool(span)
+            # The other spans that op_id opens on this resource open with this one.
+            open_now += sum(o is not span and o.resources[0] == span.resources[0] for o in opens)
+            room = self.capacity[span.resources[0]] - 1 - open_now
             if room < 0:
                 return None
             later = sorted(e for e in ends if e > t)
@@ -337,57 +449,212 @@ class _Greedy:
                 t = later[len(later) - room - 1]
         return t
 
-    def place(self, op_id: str) -> bool:
-        """Place an operation, and its max-lag successors right after it."""
-        best: tuple[int, list] | None = None
-        t0 = self.release(op_id)
-        for way in self.ways(op_id):
-            t = t0
-            while True:
-                floor = self.span_floor(op_id, t)
-                if floor is None:
-                    return False
-                t = self.fit(op_id, way[1], floor, way[2])
-                if self.span_floor(op_id, t) != t:
-                    continue
-                tail = self.followers_at(op_id, t + way[2])
-                if tail is None:
-                    return False
-                if tail[0] == 0:
-                    break
-                t += tail[0]
-            end = t + way[2]
-            if best is None or end < best[0]:
-                best = (end, [(op_id, way, t), *tail[1]])
-        assert best is not None
+    def settle(self, op_id: str, way: Way, t: int) -> int | None:
+        """The earliest start from ``t`` at which the way's agents and zones are free
+        and the spans allow it; None when a span it starts has no room."""
+        if op_id not in self.starts_of:
+            return self.fit(op_id, way, t)
+        while True:
+            floor = self.span_floor(op_id, t)
+            if floor is None:
+                return None
+            t = self.fit(op_id, way, floor)
+            if self.span_floor(op_id, t) == t:
+                return t
+
+    def place(self, op_id: str) -> list[str] | None:
+        """Place an operation and its max-lag chain (the ids placed, in order), or None
+        when no way of doing them fits.
+
+        The open choices that guard a way of one of them are decided here: each
+        combination of their options is tried, the one whose placement ends first is
+        kept (ties: the first), and it holds from then on.
+        """
+        names = []
+        if self.open:
+            options = [o for op in self.chain_of(op_id) for o in self.ops[op].options]
+            guarding = {g.name for o in options for g in o.guard if g.option is not None}
+            names = [c.name for c in self.model.choices if c.name in self.open & guarding]
+        if names:
+            best, chosen = self.best_decision(op_id, names)
+        else:
+            best, chosen = self.best_placement(op_id), {}
+        if best is None:
+            return None
+        self.decide(chosen)
         for placed, way, start in best[1]:
             self.put(placed, way, start)
+            self.latest = max(self.latest, start + way[2])
+        return [placed for placed, _way, _start in best[1]]
+
+    def best_decision(
+        self, op_id: str, names: list[str]
+    ) -> tuple[tuple[tuple[int, int], list[Placement]] | None, dict[str, str]]:
+        """The best placement of ``op_id`` (:meth:`best_placement`) over every
+        combination of options of the open choices ``names``, with that combination
+        (the first of those that end first); (None, {}) when none admits one."""
+        best, chosen = None, {}
+        for values in product(*(self.options[n] for n in names)):
+            trial = dict(zip(names, values, strict=True))
+            self.decide(trial)
+            found = self.best_placement(op_id) if self.admits(trial) else None
+            self.undecide(trial)
+            if found is not None and (best is None or found[0] < best[0]):
+                best, chosen = found, trial
+        return best, chosen
+
+    def decide(self, values: dict[str, str]) -> None:
+        """Let these open choices take these options (the spans they guard follow)."""
+        self.choices.update(values)
+        self.open -= set(values)
+        if values:
+            self.set_spans()
+
+    def undecide(self, values: dict[str, str]) -> None:
+        """Open these choices again (a trial of :meth:`place` is over)."""
+        for name in values:
+            del self.choices[name]
+        self.open |= set(values)
+        if values:
+            self.set_spans()
+
+    def admits(self, decided: dict[str, str]) -> bool:
+        """Whether the choices just ``decided`` keep what is placed valid: no forbidden
+        combination they complete holds, and each span they make present has present
+        operations to start and end it and, if it has started, had room then."""
+        if not decided:
+            return True
+        for rule in self.model.forbidden:
+            if any(g.option is not None and g.name in decided for g in rule.guards) and all(
+                g.is_set(self.choices, self.orders) and g.holds(self.choices, self.orders)
+                for g in rule.guards
+            ):
+                return False
+        new = [
+            s
+            for s in self.spans
+            if any(g.option is not None and g.name in decided for g in s.guard)
+        ]
+        if any(
+            not any(o in self.ops for o in s.start_ops) or not any(o in self.ops for o in s.end_ops)
+            for s in new
+        ):
+            return False
+        for span in new:
+            starts = [self.done[o][0] for o in span.start_ops if o in self.done]
+            if starts:
+                open_now, ends = self.pool(span)
+                room = self.capacity[span.resources[0]] - 1 - open_now
+                if room < 0 or sum(e > min(starts) for e in ends) > room:
+                    return False
         return True
 
-    def followers_at(self, op_id: str, end: int) -> tuple[int, list] | None:
-        """Where the max-lag successors go when ``op_id`` ends at ``end``: (0, places),
-        or (ticks to delay ``op_id`` by, []) when one does not fit in its window."""
-        places = []
-        for f, lo, hi in self.follow[op_id]:
-            if any(b != op_id and b not in self.done for b, _ in self.preds[f]):
-                return None
-            start = max(end + lo, self.release_without(f, op_id))
-            found = None
-            for way in self.ways(f):
-                t = self.fit(f, way[1], start, way[2])
-                if t <= end + hi and (found is None or t < found[1]):
-                    found = (way, t)
-            if found is None:
-                fits = [self.fit(f, way[1], start, way[2]) for way in self.ways(f)]
-                return (max(1, min(fits) - end - hi), [])
-            places.append((f, found[0], found[1]))
-        return (0, places)
+    def best_placement(self, op_id: str) -> tuple[tuple[int, int], list[Placement]] | None:
+        """The placement of ``op_id`` and its max-lag chain by the way that ends first
+        (ties: the chain's last end, then the first way), with that key; None if none."""
+        best = None
+        t0 = self.release(op_id)
+        # A follower placed after its leader (it waited for another operation) must
+        # still start within its windows.
+        windows = self.windows.get(op_id, ())
+        upper = min((self.done[b][1] + hi for b, hi in windows), default=math.inf)
+        # From this start on, every operation placed ends before the chain and every
+        # lag from them is over: a later start only shifts the chain as it is.
+        settled = self.latest + self.longest_lag
+        for way in self.ways(op_id):
+            t: int | None = t0
+            while t is not None:
+                t = self.settle(op_id, way, t)
+                if t is None or t > upper:
+                    break
+                tail = self.chain_at(op_id, way, t)
+                if tail is None:
+                    break
+                delay, places = tail
+                if not delay:
+                    last = max(s + w[2] for _, w, s in places) if places[1:] else t + way[2]
+                    key = (t + way[2], last)
+                    if best is None or key < best[0]:
+                        best = (key, places)
+                    break
+                t = t + delay if t < settled else None
+        return best
 
-    def release_without(self, op_id: str, pending: str) -> int:
-        """The earliest start of ``op_id`` from its placed predecessors other than ``pending``."""
-        return max(
-            (self.done[b][1] + lag for b, lag in self.preds[op_id] if b != pending), default=0
+    def chain_of(self, op_id: str) -> list[str]:
+        """``op_id`` and the operations that follow it within a max lag, transitively
+        (a move, the hold right after it, the retreat right after that), in the order
+        found."""
+        if not self.follow[op_id]:
+            return [op_id]
+        chain, seen, k = [op_id], {op_id}, 0
+        while k < len(chain):
+            for f, _lo, _hi in self.follow[chain[k]]:
+                if f not in seen and f not in self.done:
+                    seen.add(f)
+                    chain.append(f)
+            k += 1
+        return chain
+
+    def chain_at(self, op_id: str, way: Way, start: int) -> tuple[int, list[Placement]] | None:
+        """Where the max-lag chain of ``op_id`` goes when it starts at ``start`` this way:
+        (0, places), each member as early as its predecessors, its windows and those
+        placed before it allow; (ticks to delay ``op_id`` by, []) when a member does not
+        fit in the window of another; None when one can never fit. A member that waits
+        for an operation outside the chain is left, with what follows it, to be placed
+        when that operation is (:meth:`best_placement` keeps it in its windows). Nothing
+        stays placed."""
+        placed: list[Placement] = [(op_id, way, start)]
+        pending = self.chain_of(op_id)[1:]
+        if not pending:
+            return (0, placed)
+        self.put(op_id, way, start)
+        outcome: tuple[int, list[Placement]] | None = None
+        while True:
+            ready = [f for f in pending if self.can_start(f)]
+            if not ready:
+                outcome = (0, list(placed))
+                break
+            pending.remove(ready[0])
+            found = self.follower(ready[0], {p for p, _w, _s in placed})
+            if found is None or found[1] is None:
+                outcome = None if found is None else (found[0], [])
+                break
+            placed.append(found[1])
+            self.put(*found[1])
+        for p, _way, _start in reversed(placed):
+            self.unput(p)
+        return outcome
+
+    def can_start(self, op_id: str) -> bool:
+        """Whether the predecessors of ``op_id`` are placed, and a candidate of each of
+        its after-one-of rules."""
+        return all(b in self.done for b, _ in self.preds[op_id]) and all(
+            any(c in self.done for c in cands) for op, cands, _lag in self.any_of if op == op_id
         )
+
+    def follower(self, f: str, chain: set[str]) -> tuple[int, Placement | None] | None:
+        """The earliest placement of ``f``, which can start, within the max-lag windows
+        of its predecessors: (0, placement); (ticks, None) when it misses a window of
+        ``chain`` by that much; None when it misses one of an operation placed before,
+        or no way of doing it fits."""
+        lower = self.release(f)
+        windows = [(b in chain, self.done[b][1] + hi) for b, hi in self.windows[f]]
+        fixed = min((end for moves, end in windows if not moves), default=math.inf)
+        moving = min((end for moves, end in windows if moves), default=math.inf)
+        best: Placement | None = None
+        earliest = math.inf
+        for way in self.ways(f):
+            t = self.settle(f, way, lower)
+            if t is None:
+                continue
+            earliest = min(earliest, t)
+            if t <= min(fixed, moving) and (best is None or t < best[2]):
+                best = (f, way, t)
+        if best is not None:
+            return (0, best)
+        if math.isinf(earliest) or earliest > fixed:
+            return None  # a later start of the chain only makes it later
+        return (max(1, int(earliest - moving)), None)
 
     def schedule(self) -> Schedule:
         ops = tuple(

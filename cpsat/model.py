@@ -118,15 +118,29 @@ class AgentOption:
     Each entry of ``agents`` is an agent name or an agent kind ("any agent of that
     kind"). One entry is a single-agent operation; two or more make a joint operation
     that occupies every one of those agents at once, e.g. ``("robot", "human")``.
+
+    An option may follow a choice, so that one operation's duration and zones depend
+    on it (a transfer to the build spot its element uses): it may be taken only when
+    every ``guard`` literal holds, and when taken the operation occupies its own zones
+    and the option's ``zones``. A present operation whose options' guards all fail
+    makes the model infeasible.
+
+    Examples
+    --------
+    >>> left = AgentOption("robot", 3.4, guard=(Guard.pick("spot", "left"),), zones=("left",))
+    >>> left.agents, [str(g) for g in left.guard], left.zones
+    (('robot',), ['spot=left'], ('left',))
     """
 
     agents: tuple[str, ...]
     seconds: float
+    guard: tuple[Guard, ...] = ()
+    zones: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if isinstance(self.agents, str):
             object.__setattr__(self, "agents", (self.agents,))
-        _freeze(self, "agents")
+        _freeze(self, "agents", "guard", "zones")
 
 
 @dataclass(frozen=True)
@@ -134,7 +148,8 @@ class Operation:
     """A primitive action of one agent, or of several at once.
 
     The operation is present exactly when all its ``guard`` literals hold (always, when
-    the guard is empty). A present operation is done once, by one of its ``options``.
+    the guard is empty). A present operation is done once, by one of its ``options``
+    whose guard holds, and occupies its ``zones`` and that option's.
     ``kind`` colours it in Gantt charts; ``label`` is the text shown on its bar.
     """
 
@@ -509,7 +524,8 @@ class _Checker:
                 raise ModelError(f"{where}: relates {literal.before!r} to itself")
 
     def _operations(self) -> None:
-        """Operations have options that some agents can carry out, and known zones."""
+        """Operations have options that some agents can carry out, and known zones and
+        guards, an option's own included."""
         self._unique("operation", [op.id for op in self.model.operations])
         self._unique("zone", list(self.model.zones))
         zones = set(self.model.zones)
@@ -529,10 +545,16 @@ class _Checker:
                 if not self.model.agent_sets(option):
                     raise ModelError(f"{here}: needs more distinct agents than the model has")
                 self._seconds(here, option.seconds)
-            for zone in op.zones:
-                if zone not in zones:
-                    raise ModelError(f"{where}: unknown zone {zone!r}")
+                self._zones(here, option.zones, zones)
+                self._guards(here, option.guard)
+            self._zones(where, op.zones, zones)
             self._guards(where, op.guard)
+
+    def _zones(self, where: str, names: tuple[str, ...], zones: set[str]) -> None:
+        """Every zone an operation or option names is declared."""
+        for zone in names:
+            if zone not in zones:
+                raise ModelError(f"{where}: unknown zone {zone!r}")
 
     def _precedences(self) -> None:
         """Precedences relate known, distinct operations with a valid lag and guard."""

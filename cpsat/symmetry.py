@@ -5,7 +5,8 @@ the design that keeps the recipe and the anchor) proposes a renaming of names; t
 module checks, knowing nothing of where the names come from, that the renamed model
 is the model itself: every operation, choice, precedence, zone, span, order literal,
 forbidden combination and objective maps onto one of the same kind with the same
-durations, agents and lags. Then every schedule renamed is a schedule with the same
+durations, agents and lags (an operation's options in order, each with its guard and
+zones). Then every schedule renamed is a schedule with the same
 makespan, and the caller may break the symmetry with :class:`cpsat.model.StartOrder`.
 Labels and reasons are text for people and are not compared.
 """
@@ -65,11 +66,17 @@ def _guards(guards, name: Rename) -> frozenset:
 
 
 def _operations(model: SchedulingModel, name: Rename) -> list[Hashable]:
+    """Each operation with its options in order: agents, duration, and the option's
+    guard and zones renamed, so that a duration or zone that follows a choice must
+    follow the renamed choice in the image."""
     return [
         (
             name(op.id),
             op.kind,
-            tuple((o.agents, o.seconds) for o in op.options),
+            tuple(
+                (o.agents, o.seconds, _guards(o.guard, name), frozenset(map(name, o.zones)))
+                for o in op.options
+            ),
             frozenset(map(name, op.zones)),
             _guards(op.guard, name),
         )

@@ -31,9 +31,10 @@ def validate(model: SchedulingModel, schedule: Schedule) -> list[str]:
 
     Checked: each choice group has one known option; order literals have the value
     the times give them; exactly the present operations are scheduled, once each, by
-    agents that fit one of their options, for that option's duration (rounded up to
-    at most one tick more); no agent does two things at once; no two operations of
-    agents of different kinds overlap in a zone unless they are one operation; every
+    agents that fit one of their options, an option whose guard holds, for that
+    option's duration (rounded up to at most one tick more); no agent does two things
+    at once; no two operations of agents of different kinds overlap in a zone (that of
+    the operation or of the option it takes) unless they are one operation; every
     guarded precedence and after-one-of rule that binds holds with its lag; present
     spans run from the first start to the last end of their operations on an allowed
     resource; resources stay within capacity; no forbidden combination holds; the
@@ -165,13 +166,20 @@ class _Validation:
         )
 
     def _operations(self) -> None:
-        """Each scheduled operation uses agents that fit its option, for its duration."""
+        """Each scheduled operation takes an option whose guard holds, with agents that
+        fit it, for its duration."""
         for op_id, done in self.times.items():
             op = self.model.operation(op_id)
             if not 0 <= done.option < len(op.options):
                 self.fail(f"operation {op_id!r}: no option {done.option}")
                 continue
             option = op.options[done.option]
+            failed = [str(g) for g in option.guard if not self.holds(g)]
+            if failed:
+                self.fail(
+                    f"operation {op_id!r} takes option {done.option} but its guard "
+                    f"{' and '.join(failed)} does not hold"
+                )
             if not self._fits(option, done.agents):
                 self.fail(
                     f"operation {op_id!r}: agents {list(done.agents)} do not fit option "
@@ -214,13 +222,22 @@ class _Validation:
                 if _overlap(a, b):
                     self.fail(f"agent {agent!r} does {a.id!r} and {b.id!r} at once")
 
+    def _zone_names(self, done: ScheduledOperation) -> set[str]:
+        """The zones a scheduled operation occupies: its own and its option's."""
+        op = self.model.operation(done.id)
+        zones = set(op.zones)
+        if 0 <= done.option < len(op.options):
+            zones.update(op.options[done.option].zones)
+        return zones
+
     def _zones(self) -> None:
         """In a zone, operations by agents of different kinds do not overlap."""
+        occupied = {done.id: self._zone_names(done) for done in self.times.values()}
         for zone in self.model.zones:
             members = [
                 (done, {self.kind_of.get(a) for a in done.agents})
                 for done in self.times.values()
-                if zone in self.model.operation(done.id).zones
+                if zone in occupied[done.id]
             ]
             for (a, kinds_a), (b, kinds_b) in combinations(members, 2):
                 if _overlap(a, b) and any(x != y for x in kinds_a for y in kinds_b):
