@@ -13,6 +13,7 @@ from asp.recipes import Recipe
 from asp.status import OrderStatus
 from asp.task import Task
 from cpsat import Schedule, SchedulingModel, SolveParams, SolveStatus, solve, validate
+from tmp.anchoring import fixture_anchors
 from tmp.bounds import ramp_up_idle, recipe_bound, with_bound
 from tmp.budget import order_conflicts
 from tmp.mating import flat_units
@@ -70,7 +71,7 @@ def schedule_one(
     ``explain``, a recipe with no schedule is not explained (the ranking does not need
     to know why).
     """
-    elements = anchors(design, recipe)
+    elements = anchors(task, design, scene, recipe)
     models = {
         a: with_bound(build_operations(task, design, scene, recipe, anchors=(a,))) for a in elements
     }
@@ -175,11 +176,14 @@ def _solve_anchor(
     )
 
 
-def anchors(design: Design, recipe: Recipe) -> list[str]:
-    """The elements of a recipe that may be its anchor: all but the members of flats,
-    which are joined at a spot and placed with their flat."""
+def anchors(task: Task, design: Design, scene: Scene, recipe: Recipe) -> list[str]:
+    """The elements of a recipe that may be its anchor, in the recipe's order: those the
+    scene's fixture holds (:func:`tmp.anchoring.fixture_anchors`; every element when it
+    cannot be judged), never the members of flats, which are joined at a spot and
+    placed with their flat."""
     flats = flat_units(design)
-    return [e.id for e in recipe.elements if e.id not in flats]
+    held = fixture_anchors(task, design, scene)
+    return [e.id for e in recipe.elements if e.id not in flats and (held is None or e.id in held)]
 
 
 def proven(s: Schedule, bound: float) -> Schedule:

@@ -202,7 +202,7 @@ def best_anchor(
     anchored model, its order, its best greedy schedule (None if none) and the greedy
     schedules spent.
     """
-    elements = sorted(anchors(design, recipe), key=lambda a: (a != order.anchor, a))
+    elements = sorted(anchors(task, design, scene, recipe), key=lambda a: (a != order.anchor, a))
     conflicts = max(1, budget.conflicts() // len(elements))
     each = max(0, min(SWEEP_TRIES, tries // len(elements) - 1))
     best: tuple[float, OperationsModel, Order, Schedule] | None = None

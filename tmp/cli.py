@@ -525,7 +525,9 @@ def _print_recipes(task: Any, design: Any, result: Any) -> None:
 
 def _load_recipe(args: argparse.Namespace, progress: Progress) -> tuple[Any, Any, Any, Any] | None:
     """The task, its design, the recipe ``--recipe`` names and the scene; None (after
-    saying why) when the task has no single design or no recipe."""
+    saying why) when the task has no single design or no recipe, or when the scene's
+    fixture holds none of its elements (:func:`_unanchored`)."""
+    from tmp.anchoring import fixture_report
     from tmp.pipeline import NoDesign, find_recipe, load_design, load_scene_or_default
 
     scene = load_scene_or_default(args.scene)
@@ -540,7 +542,42 @@ def _load_recipe(args: argparse.Namespace, progress: Progress) -> tuple[Any, Any
     anchor = getattr(args, "anchor", None)
     if anchor is not None and anchor not in {e.id for e in recipe.elements}:
         raise _BadFlag(f"--anchor: {anchor!r} is not an element of recipe {recipe.id}")
+    report = fixture_report(task, design, scene)
+    if report is not None and not report.anchors:
+        _unanchored(args, task, recipe, scene, report)
+        return None
+    if anchor is not None and report is not None and anchor not in report.anchors:
+        why = next(r.reason for r in report.rejected if r.component == anchor)
+        raise _BadFlag(
+            f"--anchor: {anchor} cannot be the anchor in this cell: {why} (the object "
+            f"area's fixture, {report.fixture}, holds {', '.join(report.anchors)})"
+        )
     return task, design, recipe, scene
+
+
+def _unanchored(args: argparse.Namespace, task: Any, recipe: Any, scene: Any, report: Any) -> None:
+    """Say that the scene's fixture holds none of the task's elements: one line, or with
+    ``--json`` (``schedule``) the schedule's document, infeasible, with that reason."""
+    why = _cannot_build(report)
+    if not getattr(args, "json", False):
+        print(f"{task.name}: {why}")
+        return
+    from cpsat import Agent, SchedulingModel
+    from tmp.best_schedule import no_schedule
+
+    params = _solve_params(args)
+    agents = tuple(Agent(a.name, a.kind) for a in scene.agents)
+    empty = no_schedule(SchedulingModel(agents=agents, operations=()), params)
+    doc = {
+        "task": task.name,
+        "recipe": recipe.id,
+        "sequential": 0.0,
+        "reason": why,
+        **empty.to_dict(timing=False),
+        "effort": args.effort.name,
+        "cut": False,
+    }
+    print(dumps_json(doc), end="")
 
 
 class _BadFlag(TmpError):
@@ -837,12 +874,14 @@ def _cmd_motion(args: argparse.Namespace, progress: Progress) -> int:
 
 def _no_anchor(args: argparse.Namespace, task: Any, report: Any) -> int:
     """Say that no element can be the anchor in this cell: exit 1, nothing planned."""
-    why = (
-        f"cannot be built in this cell: the object area's fixture ({report.fixture}) holds "
-        f"none of its elements ({'; '.join(sorted(report.reasons(), key=_plainer)[:4])}"
-        f"{', ...' if len(report.rejected) > 4 else ''})"
-    )
-    return _not_built(args, task, report, why)
+    return _not_built(args, task, report, _cannot_build(report))
+
+
+def _cannot_build(report: Any) -> str:
+    """Why the task cannot be built in this cell: its fixture holds none of its elements."""
+    from tmp.anchoring import no_anchor_reason
+
+    return f"cannot be built in this cell: {no_anchor_reason(report)}"
 
 
 def _not_built(args: argparse.Namespace, task: Any, report: Any, why: str) -> int:
@@ -854,11 +893,6 @@ def _not_built(args: argparse.Namespace, task: Any, report: Any, why: str) -> in
     else:
         print(f"{task.name}: {why}")
     return EXIT_UNSOLVED
-
-
-def _plainer(reason: str) -> bool:
-    """Sort key: reasons about panels first (that a dowel is not a panel says little)."""
-    return "not a panel" in reason
 
 
 def _motion_recipes(args: argparse.Namespace, task: Any, design: Any, scene: Any) -> list[Any]:

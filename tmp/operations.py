@@ -10,7 +10,8 @@ its assumptions. The model is only built here, never solved: its bounds are in
 Choices (CP-SAT decides them; ``docs/operations.md``, Choices):
 
 - ``host:X``: the component that hosts bracket X, when the recipe is not given;
-- ``anchor``: the element built in place in the object area; nothing moves it;
+- ``anchor``: the element built in place in the object area, one the scene's fixture
+  holds (:mod:`tmp.anchoring`); nothing moves it;
 - ``route:E``: whether an element that may host nothing is built at a spot or goes
   straight from storage (``direct``: its transfer is its move, counted once);
 - ``parent:E``: with host choices, the neighbour that E's move follows;
@@ -50,6 +51,7 @@ from cpsat import (
     Span,
 )
 from tmp import ids
+from tmp.anchoring import fixture_report, no_anchor_reason
 from tmp.errors import TmpError
 from tmp.mating import (
     SAME_DIRECTION_DEG,
@@ -229,12 +231,17 @@ def build_operations(
     With ``recipe``, every bracket has its host. Otherwise ``candidates`` maps each
     bracket to the components that may host it (by default every component it joins)
     and the host is a choice ``host:X`` inside the model, every operation guarded by
-    the hosts it depends on. ``anchors`` restricts the anchor choice.
+    the hosts it depends on. The anchor choice's options are the elements the scene's
+    fixture holds (:func:`tmp.anchoring.fixture_anchors`; every element when the scene
+    has no workcell or the task no layout), or ``anchors`` when given (a caller that has
+    chosen among those, or a study of another cell); never a member of a flat.
 
     Raises
     ------
     OperationsError
-        When an operation has no template or the scene lacks the agents it needs.
+        When an operation has no template, the scene lacks the agents it needs, or no
+        element may be the anchor (the fixture holds none; the CLI says so with exit
+        status 1 before building).
     """
     return _OperationsBuilder(task, design, scene, recipe, candidates, anchors).build()
 
@@ -294,21 +301,7 @@ class _OperationsBuilder:
         for e in components:
             self.members[self.unit(e)].append(e)
         self.elements = [e for e in components if e in self.members]
-        # A flat is built at a spot: it is never the anchor.
-        self.anchor_options = tuple(
-            e
-            for e in (anchors if anchors is not None else self.elements)
-            if self.members.get(e) == [e]
-        )
-        if not self.anchor_options:
-            raise OperationsError(
-                "no element may be the anchor: "
-                + (
-                    f"{', '.join(anchors or ())} are parts of flats (joined at a spot, never the anchor)"
-                    if anchors is not None
-                    else "every component is part of a flat"
-                )
-            )
+        self.anchor_options = self._anchor_options(anchors)
         # What the families add to, in the model's order.
         self.ops: list[Operation] = []
         self.info: list[OpInfo] = []
@@ -330,6 +323,31 @@ class _OperationsBuilder:
         # flat -> (bracket, host, component, the component's insertion directions)
         self.inner: dict[str, list[tuple[str, str, str, tuple[Vec3, ...]]]] = defaultdict(list)
         self.neighbours: dict[str, set[str]] = defaultdict(set)
+
+    def _anchor_options(self, anchors: tuple[str, ...] | None) -> tuple[str, ...]:
+        """The options of the anchor choice: ``anchors``, else the elements the scene's
+        fixture holds (in the elements' order; every element when it cannot be judged,
+        tmp.anchoring); a flat is built at a spot, so it is never the anchor."""
+        held = None
+        if anchors is None:
+            report = fixture_report(self.task, self.design, self.scene)
+            if report is not None and not report.anchors:
+                raise OperationsError(f"no element may be the anchor: {no_anchor_reason(report)}")
+            held = None if report is None else set(report.anchors)
+        given = anchors if anchors is not None else self.elements
+        options = tuple(
+            e for e in given if self.members.get(e) == [e] and (held is None or e in held)
+        )
+        if not options:
+            raise OperationsError(
+                "no element may be the anchor: "
+                + (
+                    f"{', '.join(anchors or ())} are parts of flats (joined at a spot, never the anchor)"
+                    if anchors is not None
+                    else "every component is part of a flat"
+                )
+            )
+        return options
 
     def build(self) -> OperationsModel:
         """Add the families in a fixed order, which fixes the order of everything in the model."""

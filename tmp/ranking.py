@@ -26,6 +26,7 @@ from asp.recipes import count_without_rules, enumerate_recipes
 from asp.status import RecipeStatus
 from asp.task import Task
 from cpsat import DEFAULT_PARAMS, SolveParams, cut, timeout_of
+from tmp.anchoring import fixture_report, no_anchor_reason
 from tmp.choose import rank_chosen
 from tmp.enumerate import rank_enumerated
 from tmp.ranked import Ranking
@@ -58,7 +59,9 @@ def rank(
     says so (``cut``). ``method`` forces ``"enumerate"`` or ``"choose"``; ``sample``
     random recipes are also scheduled on their own, to report the spread; ``limit``
     caps the recipes the enumerate method schedules (a count, so that runs stay
-    reproducible). ``progress`` hears what is being done.
+    reproducible). ``progress`` hears what is being done. Only elements the scene's
+    fixture holds are anchors (:mod:`tmp.anchoring`); when it holds none, the ranking
+    has no plan and its reason names the fixture.
     """
     ranking = _rank(
         task, design, scene, params, rules, top, progress, method, sample, limit, plan_effort
@@ -84,6 +87,12 @@ def _rank(
     say = progress or (lambda _m: None)
     counted = not rules and task.parts_mode != "manual"
     many = counted and count_without_rules(design) > ENUMERATE_LIMIT
+    held = fixture_report(task, design, scene)
+    if held is not None and not held.anchors:
+        # No element can be the anchor in this cell: no recipe is worth enumerating.
+        why = f"cannot be built in this cell: {no_anchor_reason(held)}"
+        chosen = method or ("choose" if many else "enumerate")
+        return Ranking(task.name, chosen, (), None, None, 0, None, "", reason=why)
     # Without rules the counts are exact at once: do not list recipes the choose method
     # does not use.
     say(f"{task.name}: enumerating the recipes" + (" under the rules" if rules else ""))

@@ -9,7 +9,7 @@ import pytest
 
 from asp.recipes import enumerate_recipes
 from cpsat import Operation
-from tests.shipped import ROOT, SCENE, load
+from tests.shipped import ROOT, SCENE, load, scene_for
 from tmp.bounds import host_work, human_idle_bound, recipe_bound, robot_load_bound, with_bound
 from tmp.operations import build_operations
 from tmp.sequence import COST_UNITS_PER_SECOND, host_costs
@@ -26,7 +26,7 @@ def test_host_work_counts_every_bracket_operation_once(name: str) -> None:
     object) or one of its assemblies, so the host work adds up to all of their human time."""
     task, design = load(name)
     recipe = enumerate_recipes(task, design, limit=1).recipes[0]
-    om = build_operations(task, design, SCENE, recipe)
+    om = build_operations(task, design, scene_for(name), recipe)
     kinds = {a.name: a.kind for a in om.model.agents}
     total = math.fsum(
         _human(op, kinds) for op in om.model.operations if om.op(op.id).bracket is not None

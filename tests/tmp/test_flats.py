@@ -1,7 +1,8 @@
 """Flats and slots open in several ways: components sharing a slot are joined at a
 build spot and placed as one; a move's approach is a choice when a slot admits
 several directions. Checked against independent computations on the tiny flat and the
-console."""
+console, in the cell whose fixture holds any element (``scenes/fixture_any.yaml``: the
+default fixture holds none of theirs)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import pytest
 
 from asp.recipes import build_recipe, enumerate_recipes
 from cpsat import SolveParams, SolveStatus, solve, validate
-from tests.shipped import ROOT, SCENE, load
+from tests.shipped import ANY, ROOT, load
 from tmp import ids
 from tmp.bounds import human_idle_bound, robot_load_bound
 from tmp.by_order import schedule_by_order
@@ -49,7 +50,7 @@ def test_approach_rules_match_the_directions() -> None:
     assembly it makes, computed here from the assemblies' own insertion directions."""
     task, design = load("tiny/flat")
     for recipe in enumerate_recipes(task, design, limit=0).recipes:
-        om = build_operations(task, design, SCENE, recipe)
+        om = build_operations(task, design, ANY, recipe)
         reqs: dict[str, list[tuple[str, tuple]]] = {}
         for a in om.assemblies:
             h, c = om.unit(a.host), om.unit(a.other)
@@ -73,10 +74,10 @@ def test_a_flat_is_joined_at_its_spot_then_moves_once() -> None:
     recipe = build_recipe(
         design, {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "A", "E2": "A"}
     )
-    om = build_operations(task, design, SCENE, recipe)
+    om = build_operations(task, design, ANY, recipe)
     order = plan_order(task, design, om)
     assert order.status == "optimal" and "B" not in order.order
-    anchored = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
+    anchored = build_operations(task, design, ANY, recipe, anchors=(order.anchor,))
     s = solve(anchored.model, SolveParams(effort=10))
     assert s.status.has_solution and not validate(anchored.model, s)
     at = {op.id: op for op in s.operations}
@@ -100,13 +101,13 @@ def test_a_flat_that_cannot_be_joined_is_cut() -> None:
     recipe = build_recipe(
         design, {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "D_n", "E2": "D_s"}
     )
-    om = build_operations(task, design, SCENE, recipe)
+    om = build_operations(task, design, ANY, recipe)
     assert [c.reason for c in om.cuts] == [
         "the flat A with B cannot be joined at its spot with E1 on D_n, E2 on D_s: "
         "they do not join all its members"
     ]
     assert plan_order(task, design, om).status == "none"
-    free = build_operations(task, design, SCENE)
+    free = build_operations(task, design, ANY)
     # Of the 9 host pairs of E1 and E2, the one with both on posts: one on a panel joins
     # the two, and an edge slot along its axis and across its mouth admits the rest.
     assert [c.hosts for c in free.cuts] == [(("E1", "D_n"), ("E2", "D_s"))]
@@ -120,11 +121,11 @@ def test_the_human_side_bound_is_sound_with_flats(index: int) -> None:
     recipes = [
         r
         for r in enumerate_recipes(task, design, limit=0).recipes
-        if plan_order(task, design, build_operations(task, design, SCENE, r)).status == "optimal"
+        if plan_order(task, design, build_operations(task, design, ANY, r)).status == "optimal"
     ]
     recipe = recipes[index]
-    order = plan_order(task, design, build_operations(task, design, SCENE, recipe))
-    om = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
+    order = plan_order(task, design, build_operations(task, design, ANY, recipe))
+    om = build_operations(task, design, ANY, recipe, anchors=(order.anchor,))
     s = solve(om.model, SolveParams(effort=20))
     assert s.status == SolveStatus.OPTIMAL
     assert 0 < human_idle_bound(om) <= s.makespan + 1e-9
@@ -136,7 +137,7 @@ def test_the_console_has_a_plan() -> None:
     """The console's recipe is chosen inside CP-SAT in seconds; its plan keeps the
     validator and places each flat with one move."""
     task, design = load("console")
-    ranking = rank(task, design, SCENE, SolveParams(effort=10), top=1)
+    ranking = rank(task, design, ANY, SolveParams(effort=10), top=1)
     assert ranking.method == "choose" and len(ranking.plans) == 1, ranking.reason
     plan = ranking.plans[0]
     s = plan.schedule
@@ -152,14 +153,12 @@ def test_schedule_by_order() -> None:
     a recipe without an order gives None."""
     task, design = load("tiny/flat")
     hosts = {"C1": "A", "C2": "A", "C3": "B", "C4": "B", "E1": "A", "E2": "A"}
-    om, s = schedule_by_order(
-        task, design, SCENE, build_recipe(design, hosts), SolveParams(effort=4)
-    )
+    om, s = schedule_by_order(task, design, ANY, build_recipe(design, hosts), SolveParams(effort=4))
     assert s.status.has_solution and not validate(om.model, s)
     assert 0 < s.lower_bound <= s.makespan
     hosts.update(E1="D_n", E2="D_s")
     assert (
-        schedule_by_order(task, design, SCENE, build_recipe(design, hosts), SolveParams(effort=4))
+        schedule_by_order(task, design, ANY, build_recipe(design, hosts), SolveParams(effort=4))
         is None
     )
 
@@ -171,11 +170,12 @@ def test_schedule_a_console_recipe_from_the_cli(capsys: pytest.CaptureFixture[st
     from tmp.cli import main
 
     task, design = load("console")
-    base = build_operations(task, design, SCENE)
+    base = build_operations(task, design, ANY)
     order = plan_order(task, design, base, conflicts=15_000)
     hosts = ",".join(f"{b}={h}" for b, h in order.hosts)
     path = str(ROOT / "tasks" / "console.yaml")
-    assert main(["schedule", path, "--recipe", hosts, "--effort", "6", "-q"]) == 0
+    scene = ["--scene", str(ROOT / "scenes" / "fixture_any.yaml")]
+    assert main(["schedule", path, *scene, "--recipe", hosts, "--effort", "6", "-q"]) == 0
     assert "feasible" in capsys.readouterr().out
-    assert main(["schedule", path, "--recipe", "r0f01c9b598", "-q"]) == 2
+    assert main(["schedule", path, *scene, "--recipe", "r0f01c9b598", "-q"]) == 2
     assert "too many to find" in capsys.readouterr().err

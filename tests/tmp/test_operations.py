@@ -14,6 +14,7 @@ from asp.design import derive_designs
 from asp.recipes import enumerate_recipes
 from asp.task import load_task, parse_task
 from tests.generators import designs, task_document
+from tests.shipped import ANY, scene_for
 from tmp.graph import count_plans, counts, planning_graph, task_plans
 from tmp.operations import build_operations
 from tmp.scene import load_scene
@@ -28,7 +29,7 @@ def _ops(name: str, recipe_index: int = 0):
     recipe = enumerate_recipes(task, design, limit=0 if name != "console" else 10).recipes[
         recipe_index
     ]
-    return task, design, recipe, build_operations(task, design, SCENE, recipe)
+    return task, design, recipe, build_operations(task, design, scene_for(name), recipe)
 
 
 def _check_graph(task, design, recipe, g, om) -> None:
@@ -178,7 +179,8 @@ def test_generated_recipes(gen, data) -> None:
     design = derive_designs(task).designs[0]
     recipes = enumerate_recipes(task, design, limit=50).recipes
     recipe = data.draw(st.sampled_from(recipes))
-    om = build_operations(task, design, SCENE, recipe)
+    # The generated layout puts every part at the origin: the default fixture holds none.
+    om = build_operations(task, design, ANY, recipe)
     anchors = next(c.options for c in om.model.choices if c.name == "anchor")
     anchor = data.draw(st.sampled_from(anchors))
     g = planning_graph(om, anchor)

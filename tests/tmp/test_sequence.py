@@ -14,7 +14,7 @@ import pytest
 
 from asp.recipes import build_recipe, enumerate_recipes
 from cpsat import SolveParams, solve, validate
-from tests.shipped import SCENE, load
+from tests.shipped import ANY, SCENE, load, scene_for
 from tmp.budget import Budget, order_conflicts
 from tmp.by_order import SWEEP_TRIES, best_anchor
 from tmp.enumerate import Done, breadth_first
@@ -54,10 +54,11 @@ def _applies(rule: MatingRule, hosts: dict[str, str]) -> bool:
     return all(hosts[b] == h for b, h in rule.hosts)
 
 
-def _has_order(elements, mating, neighbours=None) -> bool:
-    """Brute force: can the elements be placed one by one, the last of every set after
-    the rest, with a neighbour in place (when ``neighbours`` is given) and no mating
-    rule broken? Dynamic programming over the sets already placed."""
+def _has_order(elements, mating, neighbours=None, anchors=None) -> bool:
+    """Brute force: can the elements be placed one by one, the first one of ``anchors``
+    (when given), the last of every set after the rest, with a neighbour in place (when
+    ``neighbours`` is given) and no mating rule broken? Dynamic programming over the
+    sets already placed."""
     index = {e: i for i, e in enumerate(elements)}
     rules = [(index[r.element], [index[n] for n in r.neighbours], r.approach) for r in mating]
     approaches: dict[int, set[str]] = defaultdict(set)
@@ -66,6 +67,8 @@ def _has_order(elements, mating, neighbours=None) -> bool:
             approaches[m].add(a)
 
     def fits(e: int, placed: int) -> bool:
+        if not placed and anchors is not None and elements[e] not in anchors:
+            return False
         if (
             neighbours is not None
             and placed
@@ -90,25 +93,29 @@ def _has_order(elements, mating, neighbours=None) -> bool:
 def test_orders_agree_with_brute_force(name: str) -> None:
     """For every table recipe, 30 random shelf recipes and every recipe of the tiny
     flat (approach choices, a flat, host cuts), clingo finds an order exactly when the
-    brute force does, and the order it gives keeps every rule."""
+    brute force does, and the order it gives keeps every rule; the first element is one
+    the fixture holds (the table's and the shelf's top in the default cell, any element
+    of the tiny flat in a cell that holds any)."""
     task, design = load(name)
+    scene = scene_for(name)
     recipes = list(enumerate_recipes(task, design, limit=0).recipes)
     rng = random.Random(7)
     found = 0
     for recipe in rng.sample(recipes, 30) if name == "shelf" else recipes:
         hosts = dict(recipe.hosts)
-        om = build_operations(task, design, SCENE, recipe)
+        om = build_operations(task, design, scene, recipe)
         neighbours = _neighbours(design, hosts, om.unit)
         elements = sorted(neighbours)
         cut = any(all(hosts[b] == h for b, h in c.hosts) for c in om.cuts)
         order = plan_order(task, design, om)
-        brute = not cut and _has_order(elements, om.mating, neighbours)
+        brute = not cut and _has_order(elements, om.mating, neighbours, om.options("anchor"))
         assert (order.status == "optimal") == brute
         if order.status != "optimal":
             continue
         found += 1
         assert is_order(om, order.order) and not is_order(om, order.order[::-1])
         assert dict(order.hosts) == hosts and sorted(order.order) == sorted(elements)
+        assert order.anchor == order.order[0] and order.anchor in om.options("anchor")
         for k, e in enumerate(order.order[1:], 1):
             placed = set(order.order[:k])
             assert neighbours[e] & placed, e
@@ -118,7 +125,8 @@ def test_orders_agree_with_brute_force(name: str) -> None:
 
 def test_cheapest_hosts() -> None:
     """With the hosts free, the table's order has the least cost over every recipe
-    and anchor (every table recipe has an order), and the cost is its hosts' own."""
+    and anchor the fixture holds (its top; every table recipe has an order), and the
+    cost is its hosts' own."""
     task, design = load("table")
     om = build_operations(task, design, SCENE)
     costs = {(c.bracket, c.host): c for c in host_costs(om)}
@@ -130,10 +138,12 @@ def test_cheapest_hosts() -> None:
             costs[b, h].as_anchor if h == anchor else costs[b, h].at_spot for b, h in hosts.items()
         )
 
+    assert om.options("anchor") == ("P",)
     least = min(
         cost(dict(r.hosts), e.id)
         for r in enumerate_recipes(task, design, limit=0).recipes
         for e in r.elements
+        if e.id in om.options("anchor")
     )
     assert order.cost == cost(dict(order.hosts), order.anchor) == least
 
@@ -173,7 +183,7 @@ def test_ordered_schedule_and_hint() -> None:
     order = plan_order(task, design, base)
     recipe = build_recipe(design, dict(order.hosts))
     ordered = _ordered(task, design, recipe, order.order)
-    s = solve(ordered.model, SolveParams(effort=1))
+    s = solve(ordered.model, SolveParams(effort=3))
     assert s.status.has_solution and not validate(ordered.model, s)
     assert s.choice("anchor") == order.anchor
     moves = [op.id for op in sorted(s.operations, key=lambda o: o.start) if op.kind == "move"]
@@ -192,10 +202,11 @@ def test_greedy_and_better_orders(name: str) -> None:
     task, design = load(name)
     if name == "console":
         task = replace(task, layout=None)
-    order = plan_order(task, design, build_operations(task, design, SCENE), conflicts=15_000)
+    scene = scene_for(name)
+    order = plan_order(task, design, build_operations(task, design, scene), conflicts=15_000)
     assert order.status in ("optimal", "found")
     recipe = build_recipe(design, dict(order.hosts))
-    anchored = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
+    anchored = build_operations(task, design, scene, recipe, anchors=(order.anchor,))
     first = greedy_for(in_order(anchored, order.order), order.order)
     assert first is not None and not validate(in_order(anchored, order.order).model, first)
     # randomised priorities: other schedules of the same order, as valid
@@ -213,9 +224,10 @@ def test_greedy_and_better_orders(name: str) -> None:
 
 def test_console_orders_with_flats() -> None:
     """The console's levels are flats of three panels; with them a recipe has a
-    placement order, and the order clingo gives is one for that recipe's own model."""
+    placement order, and the order clingo gives is one for that recipe's own model (in
+    the cell that holds any element: the default fixture holds none of the console's)."""
     task, design = load("console")
-    base = build_operations(task, design, SCENE)
+    base = build_operations(task, design, ANY)
     flats = defaultdict(set)
     for c, u in base.units:
         flats[u].add(c)
@@ -226,7 +238,7 @@ def test_console_orders_with_flats() -> None:
     order = plan_order(task, design, base, conflicts=50_000)
     assert order.status in ("optimal", "found") and len(order.order) == 28
     recipe = build_recipe(design, dict(order.hosts))
-    om = build_operations(task, design, SCENE, recipe)
+    om = build_operations(task, design, ANY, recipe)
     assert is_order(om, order.order)
     assert not any(all(dict(order.hosts)[b] == h for b, h in c.hosts) for c in base.cuts)
 
@@ -240,7 +252,7 @@ def test_rank_console_says_why_at_once(tmp_path: Path) -> None:
         ':- host(X,I), bracket(X,"S180"), not component(I,"dowel_6in").\n'
         ':- host(X,I), bracket(X,"T180"), not component(I,"dowel_6in").\n'
     )
-    ranking = rank(task, design, SCENE, SolveParams(effort=30), top=1, rules=[rule])
+    ranking = rank(task, design, ANY, SolveParams(effort=30), top=1, rules=[rule])
     assert not ranking.plans and ranking.method == "choose"
     assert "cannot be joined at its spot" in ranking.reason and ranking.scheduled == 0
 
@@ -260,7 +272,7 @@ def test_a_conflict_budget_makes_the_order_reproducible() -> None:
     """The console's cheapest order is not proven within a small budget; stopped by
     clingo's conflicts rather than the clock, the order found is the same each time."""
     task, design = load("console")
-    base = build_operations(task, design, SCENE)
+    base = build_operations(task, design, ANY)
     first = plan_order(task, design, base, conflicts=15_000)
     again = plan_order(task, design, base, conflicts=15_000)
     assert first.status == "found" and first == again
@@ -270,20 +282,21 @@ def test_a_conflict_budget_makes_the_order_reproducible() -> None:
 def test_the_anchor_sweep_keeps_the_best_greedy_anchor(name: str) -> None:
     """The sweep's anchor and order are an order of its anchored model, and no anchor's
     clingo order schedules better greedily (each anchor redone here with the sweep's
-    budgets: clingo's conflicts, the default priorities and SWEEP_TRIES random ones)."""
+    budgets: clingo's conflicts, the default priorities and SWEEP_TRIES random ones), in
+    the cell that holds any element (the default fixture holds only the shelf's top)."""
     task, design = load(name)
-    order = plan_order(task, design, build_operations(task, design, SCENE), conflicts=50_000)
+    order = plan_order(task, design, build_operations(task, design, ANY), conflicts=50_000)
     recipe = build_recipe(design, dict(order.hosts))
     om, found, swept, spent = best_anchor(
-        task, design, SCENE, recipe, order, Budget(10.0), tries=1000, params=SolveParams()
+        task, design, ANY, recipe, order, Budget(10.0), tries=1000, params=SolveParams()
     )
     assert om.options("anchor") == (found.anchor,) and is_order(om, found.order)
     assert swept is not None and not validate(in_order(om, found.order).model, swept)
-    anchors = build_operations(task, design, SCENE, recipe).options("anchor")
+    anchors = build_operations(task, design, ANY, recipe).options("anchor")
     conflicts = max(1, order_conflicts(10.0) // len(anchors))
 
     def best_greedy(anchor: str) -> float:
-        anchored = build_operations(task, design, SCENE, recipe, anchors=(anchor,))
+        anchored = build_operations(task, design, ANY, recipe, anchors=(anchor,))
         o = order
         if anchor != order.anchor:
             o = plan_order(task, design, anchored, conflicts=conflicts)

@@ -21,6 +21,8 @@ from tmp.scene import load_scene
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = ROOT / "tasks" / "tiny" / "two_designs.yaml"
+# The default cell's fixture holds none of the chair's or the console's elements.
+ANY = ["--scene", str(ROOT / "scenes" / "fixture_any.yaml")]
 SCHEMA = json.loads((ROOT / "docs" / "plans.schema.json").read_text())
 
 
@@ -160,11 +162,11 @@ def test_a_recipe_without_placement_order_is_explained_at_once(
     """The console's first recipe puts every straight bracket on a post, so its levels
     cannot be joined flat: exit 1 and the reason, without CP-SAT.
     The chair's first recipe has no order under the mating rules: the reason names the
-    elements and the approach directions."""
-    assert main(["schedule", str(ROOT / "tasks" / "console.yaml"), "-q"]) == 1
+    elements and the approach directions (both in the cell that holds any element)."""
+    assert main(["schedule", str(ROOT / "tasks" / "console.yaml"), *ANY, "-q"]) == 1
     out = capsys.readouterr().out
     assert "the flat P_bottom_mid" in out and "do not join all its members" in out
-    code = main(["schedule", str(ROOT / "tasks" / "chair.yaml"), "-q"])
+    code = main(["schedule", str(ROOT / "tasks" / "chair.yaml"), *ANY, "-q"])
     out = capsys.readouterr().out
     assert code == 1 and "placement order" in out and "needs (" in out, out
 
@@ -174,7 +176,7 @@ def test_a_ranking_cut_short_says_so(capsys: pytest.CaptureFixture[str]) -> None
     no plan, the reason names the limit that stopped the search rather than calling
     every recipe infeasible: exit 1."""
     chair = str(ROOT / "tasks" / "chair.yaml")
-    assert main(["solve", chair, "--effort", "1", "--max-recipes", "1", "-q"]) == 1
+    assert main(["solve", chair, *ANY, "--effort", "1", "--max-recipes", "1", "-q"]) == 1
     out = capsys.readouterr().out
     assert "no plan: no schedule found" in out and "323 not scheduled within --max-recipes" in out
     assert "every one is infeasible" not in out
@@ -184,7 +186,7 @@ def test_a_ranking_the_time_limit_cut_says_so(capsys: pytest.CaptureFixture[str]
     """A time limit that comes before any plan: exit 1, the status line and
     plans.json say the search was cut, and why there is no plan."""
     chair = str(ROOT / "tasks" / "chair.yaml")
-    assert main(["solve", chair, "--time-limit", "0.5", "--json", "-q"]) == 1
+    assert main(["solve", chair, *ANY, "--time-limit", "0.5", "--json", "-q"]) == 1
     captured = capsys.readouterr()
     doc = json.loads(captured.out)
     assert doc["cut"] is True and doc["plans"] == [] and "time limit" in doc["reason"]
