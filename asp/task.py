@@ -723,8 +723,9 @@ def _operations(
         agents_doc = r.mapping(r.req(tdoc, "agents", where), f"{where}.agents")
         if not agents_doc:
             raise r.fail(f"{where}.agents", "at least one agent option is needed")
+        # A retreat may take no time of its own (the nominal one is counted in the move).
         agents = tuple(
-            (r.name(a, f"{where}.agents.{a}"), r.number(t, f"{where}.agents.{a}", positive=True))
+            (r.name(a, f"{where}.agents.{a}"), _seconds(r, t, f"{where}.agents.{a}", kind))
             for a, t in agents_doc.items()
         )
         joint = tdoc.get("joint", False)
@@ -734,6 +735,14 @@ def _operations(
             raise r.fail(f"{where}.joint", "a joint operation lists at least two agents")
         out.append(OperationTemplate(kind, agents, b, s, c, w, joint, str(tdoc.get("source", ""))))
     return tuple(out)
+
+
+def _seconds(r: _Reader, value: Any, where: str, kind: str) -> float:
+    """A template's seconds: positive, or zero for a retreat."""
+    seconds = r.number(value, where, positive=kind != "retreat")
+    if seconds < 0:
+        raise r.fail(where, f"expected a number >= 0, found {value!r}")
+    return seconds
 
 
 def _check_stock(r: _Reader, task: Task) -> list[str]:

@@ -21,7 +21,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-OPERATION_KINDS = ("transfer", "move", "hold", "snap", "position_screw", "fasten_screw")
+OPERATION_KINDS = (
+    "transfer",
+    "move",
+    "hold",
+    "retreat",
+    "snap",
+    "position_screw",
+    "fasten_screw",
+)
 """tuple[str, ...]: The operation kinds a template may name."""
 
 WHERE = ("build_spot", "object", "any")
@@ -54,6 +62,7 @@ class OperationTemplate:
 
 _BD = "Boothroyd-Dewhurst DFA manual insertion tables (estimate)"
 _NOMINAL = "nominal robot time (measured motion does not set it yet)"
+_NOMINAL_RETREAT = "nominal robot time: counted in the move's (measured motion does not set it yet)"
 
 DEFAULT_OPERATIONS: tuple[OperationTemplate, ...] = (
     OperationTemplate("transfer", (("robot", 8.0),), source=_NOMINAL),
@@ -61,6 +70,9 @@ DEFAULT_OPERATIONS: tuple[OperationTemplate, ...] = (
     OperationTemplate(
         "hold", (("robot", 4.0), ("human", 4.0)), where="object", joint=True, source=_BD
     ),
+    # The robot's way out of a held element, back to neutral: nominally within the move's
+    # 10 s (0 s here keeps the nominal schedules as they were); measured motion sets it.
+    OperationTemplate("retreat", (("robot", 0.0),), where="object", source=_NOMINAL_RETREAT),
     OperationTemplate("snap", (("human", 3.0),), where="build_spot", source=_BD),
     OperationTemplate("snap", (("human", 4.5),), where="object", source=_BD),
     OperationTemplate("position_screw", (("human", 3.0),), where="build_spot", source=_BD),

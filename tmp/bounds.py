@@ -121,6 +121,8 @@ def human_idle_bound(om: OperationsModel, ramp: float = 0.0) -> float:
     unhosted: list[tuple[Operation, float]] = []  # human work that no bracket brings
     for op in model.operations:
         option_kinds = [{kinds.get(a, a) for a in o.agents} for o in op.options]
+        if op.kind == "retreat":
+            continue  # robot-only, after a hold: no human work, no head (a bound ignores it)
         if op.kind in ("transfer", "move"):
             if any(k != {"robot"} for k in option_kinds):
                 return 0.0

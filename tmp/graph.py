@@ -227,6 +227,7 @@ _SHORT = {
     "fasten_screw": "F",
     "move": "M",
     "hold": "H",
+    "retreat": "R",
 }
 
 
@@ -331,7 +332,7 @@ def draw_png(g: nx.DiGraph, expand: bool = False) -> bytes:
                 )
     title = f"{g.graph.get('task')} recipe {g.graph.get('recipe')}, anchor {g.graph.get('anchor')}"
     legend = (
-        "T transfer, S snap, P position screw, F fasten screw, M move, H hold"
+        "T transfer, S snap, P position screw, F fasten screw, M move, H hold, R retreat"
         if not expand
         else "robot (orange), human (green), joint (pink); dashed: precedence"
     )

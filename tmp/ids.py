@@ -186,6 +186,12 @@ def hold_op(element: str) -> str:
     return f"hold:{element}"
 
 
+def retreat_op(element: str) -> str:
+    """The robot's way out after holding ``element``: from the insertion pose, opened, to
+    neutral."""
+    return f"retreat:{element}"
+
+
 # -- renaming -------------------------------------------------------------------------
 
 _WORD = r"A-Za-z0-9_"

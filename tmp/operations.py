@@ -657,7 +657,9 @@ class _OperationsBuilder:
         return move
 
     def add_hold(self, e: str, move: str) -> None:
-        """The robot holds a moved element while it is fixed, from the move's end with no lag."""
+        """The robot holds a moved element while it is fixed, from the move's end with no
+        lag, then retreats from it at once (robot only, in the object's zone) when the
+        retreat takes any time (the nominal one is counted in the move)."""
         self.add(
             Operation(
                 ids.hold_op(e),
@@ -672,11 +674,37 @@ class _OperationsBuilder:
             "object",
             label=f"robot holds {e} while it is fixed",
         )
-        self.prec.append(
-            Precedence(
-                move, ids.hold_op(e), reason=f"the robot holds {e} as it places it", max_lag=0.0
-            )
+        hold = Precedence(
+            move, ids.hold_op(e), reason=f"the robot holds {e} as it places it", max_lag=0.0
         )
+        retreat = self.durations("retreat", "object", component=self.kind_of[e])
+        if all(o.seconds == 0 for o in retreat):
+            # The nominal retreat is counted in the move: an operation of no time is left out.
+            self.prec.append(hold)
+            return
+        self.add(
+            Operation(
+                ids.retreat_op(e),
+                "retreat",
+                retreat,
+                (ids.OBJECT,),
+                self._not_anchor(e),
+                f"retreat from {e}",
+            ),
+            ids.build_subtask(e),
+            e,
+            "object",
+            label=f"robot lets go of {e} and retreats",
+        )
+        self.prec += [
+            hold,
+            Precedence(
+                ids.hold_op(e),
+                ids.retreat_op(e),
+                reason=f"the robot lets go of {e} once it is fixed",
+                max_lag=0.0,
+            ),
+        ]
 
     # --------------------------------------------------------- assembly sub-tasks
 

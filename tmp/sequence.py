@@ -277,7 +277,7 @@ def greedy_for(
         e = om.unit(meaning.element)
         if meaning.assembly is not None and meaning.where == "object":
             group = 3 * rank[mover[meaning.assembly]] + 2
-        elif meaning.kind in ("move", "hold"):
+        elif meaning.kind in ("move", "hold", "retreat"):
             group = 3 * rank[e] + 1
         else:
             group = 3 * (rank[e] - (e in early))

@@ -11,7 +11,9 @@ import pytest
 from tmp import ids
 
 ROOT = Path(__file__).resolve().parents[2]
-KINDS = "host route parent approach spot build assembly transfer snap position fasten move hold"
+KINDS = (
+    "host route parent approach spot build assembly transfer snap position fasten move hold retreat"
+)
 ID_TEXT = re.compile(rf"\b({'|'.join(KINDS.split())}):(?!\s)")  # "move: " is prose
 
 

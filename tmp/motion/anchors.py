@@ -18,9 +18,9 @@ Under either, a member of a flat (``tmp.mating.flat_units``: panels joined at a 
 and placed as one) is never an anchor, as ``tmp.best_schedule.anchors`` has it.
 
 :func:`anchor_report` gives the anchors and, per rejected component, why;
-:func:`possible_anchors` only the anchors. Both are pure (numpy, no pybullet); they
-only say which anchors the fixture can hold: the operations model and the scheduler
-still choose among every non-flat element.
+:func:`possible_anchors` only the anchors. Both are pure (numpy, no pybullet);
+:mod:`tmp.anchoring` gives them to the operations model and the scheduler, which
+choose the anchor among them.
 
 Examples
 --------

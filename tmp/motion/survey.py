@@ -281,7 +281,7 @@ def _element_at(
     turn, t, m = chosen
     found = [(ids.transfer_op(body, ids.SPOT), t), (ids.move_op(body), m[0])]
     if hold:
-        found.append((f"retreat:{body}", m[1]))  # the hold's robot part (no id yet)
+        found.append((ids.retreat_op(body), m[1]))  # the robot part after the hold
     return turn, found
 
 
