@@ -34,11 +34,11 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_cpsat.py
 	$(PY) benchmarks/bench_workers.py
 	$(PY) benchmarks/bench_polish.py
-	$(PY) benchmarks/bench_schedule.py --time-limit 30
-	$(PY) benchmarks/bench_schedule.py --skip-table --time-limit 150 --workers 4
-	$(PY) benchmarks/bench_ranking.py --objects table --time-limit 30
-	$(PY) benchmarks/bench_ranking.py --objects shelf --time-limit 150 --workers 4
-	$(PY) benchmarks/bench_ranking.py --objects chair --time-limit 10 --max-recipes 40
+	$(PY) benchmarks/bench_schedule.py --effort 30
+	$(PY) benchmarks/bench_schedule.py --skip-table --effort 150 --workers 4
+	$(PY) benchmarks/bench_ranking.py --objects table --effort 30
+	$(PY) benchmarks/bench_ranking.py --objects shelf --effort 150 --workers 4
+	$(PY) benchmarks/bench_ranking.py --objects chair --effort 10 --max-recipes 40
 	$(PY) benchmarks/bench_console.py --jobs 2
 
 clean:

@@ -1,7 +1,7 @@
 """The console (issue 7): the 60 s solve against 100 random recipes scheduled on their own.
 
 Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--effort 60]
-       [--recipes 100] [--per-recipe 30] [--jobs 1] [--seed 0] [--no-layout]
+       [--recipes 100] [--per-recipe 30] [--jobs 1] [--seed 0] [--no-layout] [--scene FILE]
 
 1. ``tmp.ranking.rank(task, design, scene, SolveParams(effort=60), top=1)``, the library call behind
    ``coassembly solve TASK --top 1 --effort 60`` (one worker, deterministic), timed
@@ -22,6 +22,10 @@ Usage: .venv/bin/python benchmarks/bench_console.py [--task console] [--effort 6
 ``--no-layout`` drops the layout after the design is derived: no insertion
 directions, so no mating rules. A what-if, not the task: it shows how the rest of
 the pipeline copes with the console's size.
+
+``--scene`` is ``scenes/fixture_any.yaml`` by default: every non-flat element a possible
+anchor, as BENCHMARKS.md's figures were measured. The default cell's fixture
+(``scenes/default.yaml``) holds no anchor of the console.
 """
 
 from __future__ import annotations
@@ -34,6 +38,8 @@ from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
+
+from scene_option import add_scene_option, scene_path
 
 from asp.recipes import build_recipe
 from asp.sequence import HostCost, find_order
@@ -124,11 +130,11 @@ def idle_line(s, agent: str) -> str:
 _WORKER: dict = {}
 
 
-def _init_worker(task_name: str, no_layout: bool) -> None:
+def _init_worker(task_name: str, no_layout: bool, scene_file: Path) -> None:
     """Load the task once per worker process of ``--jobs``."""
     task, _WORKER["design"] = load_design(ROOT / "tasks" / f"{task_name}.yaml")
     _WORKER["task"] = replace(task, layout=None) if no_layout else task
-    _WORKER["scene"] = load_scene()
+    _WORKER["scene"] = load_scene(scene_file)
 
 
 def _schedule_hosts(hosts: tuple, per_recipe: float, seed: int) -> tuple:
@@ -189,7 +195,7 @@ def random_recipes(args, task, design, scene) -> None:
         seen.append(order.hosts)
     makespans = []
     with ProcessPoolExecutor(
-        args.jobs, initializer=_init_worker, initargs=(args.task, args.no_layout)
+        args.jobs, initializer=_init_worker, initargs=(args.task, args.no_layout, scene_path(args))
     ) as pool:
         jobs = [pool.submit(_schedule_hosts, hosts, per_recipe, seed) for hosts in seen]
         for k, job in enumerate(jobs, 1):
@@ -264,13 +270,14 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--no-layout", action="store_true", help="what-if: no mating rules")
     ap.add_argument("--uniform", type=int, default=100, help="uniformly random recipes")
+    add_scene_option(ap)
     args = ap.parse_args()
     if args.jobs < 1:
         ap.error(f"--jobs must be at least 1, not {args.jobs}")
     task, design = load_design(ROOT / "tasks" / f"{args.task}.yaml")
     if args.no_layout:
         task = replace(task, layout=None)
-    scene = load_scene()
+    scene = load_scene(scene_path(args))
     if args.effort > 0:
         solve_60(task, design, scene, args.effort)
     if args.uniform:

@@ -1,7 +1,7 @@
 """Effort, time limit and Ctrl-C figures for BENCHMARKS.md (the time-limits issue).
 
 Usage: .venv/bin/python benchmarks/bench_effort.py [--parts efforts,cap,interrupt,hog]
-       [--efforts quick,default,thorough]
+       [--efforts quick,default,thorough] [--scene FILE]
 
 Each part runs ``coassembly solve`` as a user would, in a child process, and prints
 one line per run:
@@ -18,6 +18,11 @@ one line per run:
   other file.
 - ``hog``: the table with the choose method, quick, on a quiet machine and beside one
   spinning process per core: whether ``plans.json`` is the same, byte for byte.
+
+Every run is given ``--scene``, ``scenes/fixture_any.yaml`` by default: every non-flat
+element a possible anchor, as BENCHMARKS.md's figures were measured
+(``scenes/default.yaml``: the default cell's fixture, which holds no anchor of the
+console, so in ``interrupt`` its solve exits 1 at once, its no-plan plans.json in ``--out``).
 """
 
 from __future__ import annotations
@@ -32,18 +37,23 @@ import tempfile
 import time
 from pathlib import Path
 
+from scene_option import add_scene_option, scene_path
+
 ROOT = Path(__file__).resolve().parent.parent
 CLI = [sys.executable, "-m", "tmp.cli"]
 DEFAULT_HANDLER = "import signal; signal.signal(signal.SIGINT, signal.default_int_handler)\n"
 
 
-def _solve(args: list[str]) -> tuple[float, int, str, bytes]:
-    """Run ``coassembly solve ARGS --out DIR`` into a fresh folder: wall seconds, exit
-    status, stderr and the bytes of plans.json."""
+def _solve(args: list[str], scene: Path) -> tuple[float, int, str, bytes]:
+    """Run ``coassembly solve ARGS --scene SCENE --out DIR`` into a fresh folder: wall
+    seconds, exit status, stderr and the bytes of plans.json."""
     with tempfile.TemporaryDirectory() as out:
         start = time.monotonic()
         done = subprocess.run(
-            [*CLI, "solve", *args, "--out", out], cwd=ROOT, capture_output=True, text=True
+            [*CLI, "solve", *args, "--scene", str(scene), "--out", out],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
         )
         wall = time.monotonic() - start
         return wall, done.returncode, done.stderr, (Path(out) / "plans.json").read_bytes()
@@ -53,9 +63,9 @@ def _plans(doc: dict) -> str:
     return ", ".join(f"{p['makespan']} {p['status']}" for p in doc["plans"]) or "none"
 
 
-def efforts(names: list[str]) -> None:
+def efforts(names: list[str], scene: Path) -> None:
     for name in names:
-        wall, code, _err, plans = _solve(["tasks/table.yaml", "--effort", name, "-q"])
+        wall, code, _err, plans = _solve(["tasks/table.yaml", "--effort", name, "-q"], scene)
         doc = json.loads(plans)
         print(
             f"table --effort {name}: {wall:.1f} s, exit {code}, plans {_plans(doc)}, "
@@ -64,9 +74,9 @@ def efforts(names: list[str]) -> None:
         )
 
 
-def cap(limits: list[float]) -> None:
+def cap(limits: list[float], scene: Path) -> None:
     for limit in limits:
-        wall, code, err, plans = _solve(["tasks/shelf.yaml", "--time-limit", f"{limit:g}"])
+        wall, code, err, plans = _solve(["tasks/shelf.yaml", "--time-limit", f"{limit:g}"], scene)
         doc = json.loads(plans)
         stamps = [float(x[1:].split("s]")[0]) for x in err.splitlines() if x.startswith("[")]
         read, last = (stamps[0], stamps[-1]) if stamps else (0.0, 0.0)
@@ -78,18 +88,20 @@ def cap(limits: list[float]) -> None:
         )
 
 
-def interrupt(moments: list[float]) -> None:
+def interrupt(moments: list[float], scene: Path) -> None:
     for moment in moments:
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / "out"
             earlier = [*CLI, "solve", "tasks/table.yaml", "--effort", "1", "--top", "1"]
+            earlier += ["--scene", str(scene)]  # the same scene as the console's solve
             subprocess.run(
                 [*earlier, "--out", str(out), "-q"], cwd=ROOT, check=True, capture_output=True
             )
             before = {p.name: p.read_bytes() for p in out.iterdir()}
             code = DEFAULT_HANDLER + (
                 "import sys\nfrom tmp.cli import main\n"
-                f"sys.exit(main(['solve', 'tasks/console.yaml', '--top', '1', '--out', {str(out)!r}]))\n"
+                f"sys.exit(main(['solve', 'tasks/console.yaml', '--top', '1', '--scene', {str(scene)!r}, "
+                f"'--out', {str(out)!r}]))\n"
             )
             with subprocess.Popen(
                 [sys.executable, "-c", code], cwd=ROOT, stderr=subprocess.PIPE, text=True
@@ -109,7 +121,7 @@ def interrupt(moments: list[float]) -> None:
         )
 
 
-def hog() -> None:
+def hog(scene: Path) -> None:
     args = ["tasks/table.yaml", "--effort", "quick", "--method", "choose", "--top", "2", "-q"]
     outs = []
     for busy in (False, True):
@@ -118,7 +130,7 @@ def hog() -> None:
             spin = [sys.executable, "-c", "while True: pass"]
             spinners = [subprocess.Popen(spin) for _ in range(os.cpu_count() or 2)]
         try:
-            wall, _code, _err, plans = _solve(args)
+            wall, _code, _err, plans = _solve(args, scene)
             outs.append((wall, plans))
         finally:
             for s in spinners:
@@ -136,16 +148,18 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--parts", default="efforts,cap,interrupt,hog")
     ap.add_argument("--efforts", default="quick,default,thorough")
+    add_scene_option(ap)
     args = ap.parse_args()
     parts = args.parts.split(",")
+    scene = scene_path(args)
     if "efforts" in parts:
-        efforts(args.efforts.split(","))
+        efforts(args.efforts.split(","), scene)
     if "cap" in parts:
-        cap([2.0, 10.0])
+        cap([2.0, 10.0], scene)
     if "interrupt" in parts:
-        interrupt([2.0, 12.0, 25.0])
+        interrupt([2.0, 12.0, 25.0], scene)
     if "hog" in parts:
-        hog()
+        hog(scene)
 
 
 if __name__ == "__main__":

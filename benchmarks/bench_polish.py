@@ -2,7 +2,7 @@
 CP-SAT, in one order (docs/scheduler.md, BENCHMARKS.md).
 
 Usage: .venv/bin/python benchmarks/bench_polish.py [--task console] [--tries 300,1000,2000]
-       [--cpsat 6,30] [--windows 12,60]
+       [--cpsat 6,30] [--windows 12,60] [--scene FILE]
 
 The recipe and placement order that clingo finds cheapest for the task (the choose
 method's first step, ``tmp.sequence.plan_order`` on the whole model, 6 s and its
@@ -12,7 +12,10 @@ scheme with the default priorities, then ``tmp.sequence.polish`` from it with ea
 greedy schedule for each ``--cpsat`` time limit, then ``cpsat.improve_windows`` from
 the schedule of the last ``--tries`` count with each ``--windows`` count of windows
 (one worker, seed 0). Every schedule is checked by the validator. Prints makespan, the
-recipe bound and the wall time of each.
+recipe bound and the wall time of each. ``--scene`` is ``scenes/fixture_any.yaml`` by
+default: every non-flat element a possible anchor, as BENCHMARKS.md's figures were
+measured (``scenes/default.yaml``: the default cell's fixture, which holds no anchor
+of the console).
 """
 
 from __future__ import annotations
@@ -20,6 +23,8 @@ from __future__ import annotations
 import argparse
 import time
 from pathlib import Path
+
+from scene_option import add_scene_option, scene_path
 
 from asp.recipes import build_recipe
 from cpsat import SolveParams, improve_windows, solve, validate
@@ -39,9 +44,10 @@ def main() -> None:
     ap.add_argument("--tries", default="300,1000,2000")
     ap.add_argument("--cpsat", default="6,30", help="CP-SAT time limits, in seconds")
     ap.add_argument("--windows", default="12,60", help="counts of windows re-solved")
+    add_scene_option(ap)
     args = ap.parse_args()
     task, design = load_design(ROOT / "tasks" / f"{args.task}.yaml")
-    scene = load_scene()
+    scene = load_scene(scene_path(args))
     base = build_operations(task, design, scene)
     order = plan_order(task, design, base, conflicts=order_conflicts(60.0))
     if not order.status.has_order:

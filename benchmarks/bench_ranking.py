@@ -2,11 +2,15 @@
 
 Usage: .venv/bin/python benchmarks/bench_ranking.py [--effort S] [--workers N]
        [--nondeterministic] [--objects table,shelf,chair] [--top K] [--max-recipes N]
+       [--scene FILE]
 
 For each object, ``tmp.ranking.rank`` (what ``coassembly solve`` runs): the best-first
 branch and bound over the recipes. Prints each plan (recipe, strategy, makespan,
 bound, status), whether the ranking is proven, how many recipes were scheduled,
 pruned by their bounds or skipped as mirror images, the spread, and the wall time.
+``--scene`` is ``scenes/fixture_any.yaml`` by default: every non-flat element a possible
+anchor, as BENCHMARKS.md's figures were measured (``scenes/default.yaml``: the default
+cell's fixture, which holds no anchor of the chair).
 """
 
 from __future__ import annotations
@@ -15,6 +19,8 @@ import argparse
 import sys
 import time
 from pathlib import Path
+
+from scene_option import add_scene_option, scene_path
 
 from cpsat import SolveParams, validate
 from tmp.pipeline import load_design
@@ -32,8 +38,9 @@ def main() -> None:
     ap.add_argument("--objects", default="table,shelf,chair")
     ap.add_argument("--top", type=int, default=3)
     ap.add_argument("--max-recipes", type=int, default=None, help="as coassembly solve's")
+    add_scene_option(ap)
     args = ap.parse_args()
-    scene = load_scene()
+    scene = load_scene(scene_path(args))
     for name in args.objects.split(","):
         task, design = load_design(ROOT / "tasks" / f"{name}.yaml")
         t0 = time.perf_counter()

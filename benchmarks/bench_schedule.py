@@ -2,7 +2,7 @@
 
 Usage: .venv/bin/python benchmarks/bench_schedule.py [--effort S] [--skip-table]
        [--workers N] [--nondeterministic] [--console-effort S]
-       [--console-workers N] [--objects table,shelf,chair,console]
+       [--console-workers N] [--objects table,shelf,chair,console] [--scene FILE]
 
 1. Every table recipe scheduled on its own, default settings (deterministic, one
    worker, seed 0): status, makespan, bound, wall time, and the totals.
@@ -12,7 +12,9 @@ Usage: .venv/bin/python benchmarks/bench_schedule.py [--effort S] [--skip-table]
    ``tmp.by_order.schedule_by_order`` in ``--console-effort`` seconds (default
    CONSOLE_TIME_LIMIT), with ``--console-workers`` (default 1).
 
-``--objects`` limits parts 2 (the shelf) and 3 to the objects listed.
+``--objects`` limits parts 2 (the shelf) and 3 to the objects listed. ``--scene`` is
+``scenes/fixture_any.yaml`` by default: every non-flat element a possible anchor, as
+BENCHMARKS.md's figures were measured (``scenes/default.yaml``: the default cell's fixture).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import time
 from pathlib import Path
 
 from bench_console import idle_line
+from scene_option import add_scene_option, scene_path
 
 from asp.recipes import build_recipe, enumerate_recipes
 from asp.status import OrderStatus
@@ -37,11 +40,11 @@ ROOT = Path(__file__).resolve().parent.parent
 CONSOLE_TIME_LIMIT = 60.0
 
 
-def run(name, recipe, effort, workers=1, deterministic=True):
+def run(name, recipe, effort, scene_file, workers=1, deterministic=True):
     task, design = load_design(ROOT / "tasks" / f"{name}.yaml")
     t0 = time.perf_counter()
     params = SolveParams(effort=effort, workers=workers, deterministic=deterministic)
-    res = schedule_recipe(task, design, recipe, load_scene(), params)
+    res = schedule_recipe(task, design, recipe, load_scene(scene_file), params)
     wall = time.perf_counter() - t0
     assert not res.violations, res.violations
     return res, wall
@@ -58,7 +61,7 @@ def panel_hosted(design):
     return build_recipe(design, hosts)
 
 
-def shelf_recipe(effort: float, opts: dict) -> None:
+def shelf_recipe(effort: float, scene_file, opts: dict) -> None:
     """Part 2: the shelf recipe with every T on the top panel, every S90 on the lower."""
     shelf, sdesign = load_design(ROOT / "tasks" / "shelf.yaml")
     hosts = {}
@@ -66,7 +69,7 @@ def shelf_recipe(effort: float, opts: dict) -> None:
         joined = {c.component for c in sdesign.joined(b)}
         hosts[b] = "P_top" if t == "T" else "P_low" if t == "S90" else next(iter(joined))
     recipe = build_recipe(sdesign, hosts)
-    res, wall = run("shelf", recipe, effort, **opts)
+    res, wall = run("shelf", recipe, effort, scene_file, **opts)
     s = res.schedule
     print(
         f"shelf T on P_top, S90 on P_low ({recipe.id}): {s.status} makespan {s.makespan} bound {s.lower_bound:.1f} wall {wall:.1f} s",
@@ -90,14 +93,16 @@ def main() -> None:
         "--console-workers", type=int, default=1, help="workers for the console's recipe"
     )
     ap.add_argument("--objects", default="table,shelf,chair,console")
+    add_scene_option(ap)
     args = ap.parse_args()
     objects = args.objects.split(",")
+    scene_file = scene_path(args)
     opts = {"workers": args.workers, "deterministic": not args.nondeterministic}
     table, tdesign = load_design(ROOT / "tasks" / "table.yaml")
     if not args.skip_table:
         total, proven = 0.0, 0
         for r in enumerate_recipes(table, tdesign, limit=0).recipes:
-            res, wall = run("table", r, args.effort, **opts)
+            res, wall = run("table", r, args.effort, scene_file, **opts)
             s = res.schedule
             total += wall
             proven += str(s.status) == "optimal"
@@ -107,7 +112,7 @@ def main() -> None:
             )
         print(f"table: 16 recipes, {proven} proven optimal, total wall {total:.1f} s", flush=True)
     if "shelf" in objects:
-        shelf_recipe(args.effort, opts)
+        shelf_recipe(args.effort, scene_file, opts)
     for name in objects:
         task, design = load_design(ROOT / "tasks" / f"{name}.yaml")
         r = (
@@ -115,7 +120,7 @@ def main() -> None:
             if name != "table"
             else enumerate_recipes(task, design, limit=1).recipes[0]
         )
-        om = build_operations(task, design, load_scene(), r)
+        om = build_operations(task, design, load_scene(scene_file), r)
         order = plan_order(task, design, om)
         if order.status is OrderStatus.NONE:
             # No placement order under the mating rules: no schedule, and clingo says why.
@@ -130,7 +135,7 @@ def main() -> None:
             # --console-effort seconds in all, with --console-workers.
             t0 = time.perf_counter()
             params = SolveParams(effort=args.console_effort, workers=args.console_workers)
-            result = schedule_by_order(task, design, load_scene(), r, params)
+            result = schedule_by_order(task, design, load_scene(scene_file), r, params)
             wall = time.perf_counter() - t0
             assert result is not None
             s = result[1]
@@ -143,7 +148,7 @@ def main() -> None:
             )
             print(f"{name}: {idle_line(s, 'operator')}", flush=True)
             continue
-        res, wall = run(name, r, args.effort, **opts)
+        res, wall = run(name, r, args.effort, scene_file, **opts)
         s = res.schedule
         if s.makespan is None:
             print(
