@@ -154,6 +154,7 @@ def _add_schedule(sub, common: _Parser) -> None:
     s.add_argument("task", metavar="TASK")
     s.add_argument("--recipe", metavar="ID")
     s.add_argument("--scene", metavar="FILE")
+    _add_robot_times(s)
     _add_effort(s)
     s.add_argument("--workers", type=_positive, default=1, metavar="N", help=WORKERS_HELP)
     s.add_argument("--seed", type=_nonnegative, default=0, metavar="N")
@@ -174,6 +175,7 @@ def _add_solve(sub, common: _Parser) -> None:
     v.add_argument("--out", metavar="DIR", help="write plans.json, Gantt charts and graphs here")
     v.add_argument("--json", action="store_true", help="print plans.json on stdout")
     v.add_argument("--scene", metavar="FILE")
+    _add_robot_times(v)
     v.add_argument("--rules", action="append", default=[], metavar="FILE.lp")
     v.add_argument(
         "--objective", choices=("makespan",), default="makespan", help="what ranks plans"
@@ -252,6 +254,33 @@ def _add_motion(sub, common: _Parser) -> None:
     )
     m.add_argument("--design", type=_positive, default=None, metavar="N")
     m.set_defaults(run=_cmd_motion)
+
+
+def _add_robot_times(parser: _Parser) -> None:
+    """``--robot-times``: the robot's durations from measured motion or the templates."""
+    parser.add_argument(
+        "--robot-times",
+        choices=("nominal", "motion"),
+        default="nominal",
+        help="robot durations: the templates' nominal constants (default, for now) or "
+        "measured in simulation (coassembly motion, per spot; cached)",
+    )
+
+
+def _with_robot_times(args: argparse.Namespace, task: Any, design: Any, scene: Any) -> Any:
+    """The scene with the robot times ``--robot-times`` asks for; measured motion needs
+    the task's layout and the scene's workcell."""
+    from dataclasses import replace
+
+    from tmp.anchoring import fixture_report
+
+    times = getattr(args, "robot_times", "nominal")
+    if times == "motion" and fixture_report(task, design, scene) is None:
+        raise _BadFlag(
+            "--robot-times motion: the task needs a layout and the scene a workcell "
+            "(docs/task-format.md, docs/scene-format.md)"
+        )
+    return replace(scene, robot_times=times)
 
 
 def _add_effort(parser: _Parser) -> None:
@@ -539,6 +568,7 @@ def _load_recipe(args: argparse.Namespace, progress: Progress) -> tuple[Any, Any
     except NoDesign as exc:
         print(f"{args.task}: {exc}")
         return None
+    scene = _with_robot_times(args, task, design, scene)
     anchor = getattr(args, "anchor", None)
     if anchor is not None and anchor not in {e.id for e in recipe.elements}:
         raise _BadFlag(f"--anchor: {anchor!r} is not an element of recipe {recipe.id}")
@@ -748,6 +778,7 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         return EXIT_UNSOLVED
     for w in task.warnings:
         progress.warn(w)
+    scene = _with_robot_times(args, task, design, scene)
     effort: Effort = args.effort
     max_recipes = effort.max_recipes if args.max_recipes is None else args.max_recipes
     ranking = rank(
@@ -774,6 +805,7 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         "seed": args.seed,
         "deterministic": not args.nondeterministic,
         "scene": scene.name,
+        "robot_times": scene.robot_times,
         "objective": args.objective,
         "max_recipes": max_recipes,
     }

@@ -60,6 +60,12 @@ def approach_choice(element: str) -> str:
     return f"approach:{element}"
 
 
+def spot_choice(element: str) -> str:
+    """The choice of the build spot where ``element`` is built (measured robot times,
+    which differ per spot)."""
+    return f"at:{element}"
+
+
 HOST, ROUTE, PARENT, APPROACH = "host", "route", "parent", "approach"
 """str: The kinds of choice that :func:`choice_kind` reads back (besides the anchor)."""
 
@@ -101,10 +107,16 @@ def spot_span(element: str) -> str:
     return f"spot:{element}"
 
 
+def spot_span_at(element: str, spot: str) -> str:
+    """The span that holds build spot ``spot`` for ``element``, when it is built there
+    (a spot choice)."""
+    return f"spot:{element}@{spot}"
+
+
 def spot_span_element(span_id: str) -> str | None:
-    """The element of a spot span, or None for another span."""
+    """The element of a spot span (either kind), or None for another span."""
     kind, _, subject = span_id.partition(":")
-    return subject if kind == "spot" else None
+    return subject.partition("@")[0] if kind == "spot" else None
 
 
 def build_zone(element: str) -> str:

@@ -24,11 +24,12 @@ Choices (CP-SAT decides them; ``docs/operations.md``, Choices):
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections import defaultdict
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 from asp.design import Connection, Design
@@ -70,6 +71,7 @@ from tmp.mating import (
     scaled,
     with_members,
 )
+from tmp.robot_times import RobotTimes, measured, scheduled_seconds
 from tmp.scene import Scene
 
 SPOTS = "build_spots"
@@ -95,6 +97,17 @@ class OpInfo:
     screw: str | None = None
     label: str = ""
     host: str | None = None  # for an assembly made only under one host: that host
+
+
+@dataclass(frozen=True)
+class OptionSource:
+    """Where one agent option's seconds come from: ``motion`` (measured, ``key`` the
+    motion instance, ``measured`` its seconds before rounding up), ``nominal`` (a robot
+    template's placeholder) or ``template`` (a human's or a joint template)."""
+
+    source: str
+    key: tuple[tuple[str, object], ...] | None = None  # the MotionKey's fields
+    measured: float | None = None
 
 
 @dataclass(frozen=True)
@@ -136,6 +149,26 @@ class OperationsModel:
     spots: tuple[str, ...] = ()  # the scene's build spots, pooled as one resource
     units: tuple[tuple[str, str], ...] = ()  # member of a flat -> the flat (its base)
     cuts: tuple[HostCut, ...] = ()  # host choices under which a flat cannot be joined
+    sources: tuple[tuple[str, tuple[OptionSource, ...]], ...] = ()  # measured ops' options
+
+    def source(self, op_id: str, option: int) -> OptionSource:
+        """Where the seconds of one option of an operation come from."""
+        found = self._sources.get(op_id)
+        if found is not None:
+            return found[option]
+        op = self._op_by_id[op_id]
+        kinds = {a.name: a.kind for a in self.model.agents}
+        robot = all(kinds.get(a, a) == "robot" for a in op.options[option].agents)
+        nominal = robot and op.kind in ("transfer", "move", "retreat")
+        return OptionSource("nominal" if nominal else "template")
+
+    @cached_property
+    def _sources(self) -> dict[str, tuple[OptionSource, ...]]:
+        return dict(self.sources)
+
+    @cached_property
+    def _op_by_id(self) -> dict[str, Operation]:
+        return {op.id: op for op in self.model.operations}
 
     def unit(self, component: str) -> str:
         """The element a component is placed with: its flat, or itself."""
@@ -225,6 +258,7 @@ def build_operations(
     recipe: Recipe | None = None,
     candidates: dict[str, tuple[str, ...]] | None = None,
     anchors: tuple[str, ...] | None = None,
+    robot_times: RobotTimes | None = None,
 ) -> OperationsModel:
     """The candidate operations in one scene, for one recipe or a choice of recipes.
 
@@ -243,7 +277,7 @@ def build_operations(
         element may be the anchor (the fixture holds none; the CLI says so with exit
         status 1 before building).
     """
-    return _OperationsBuilder(task, design, scene, recipe, candidates, anchors).build()
+    return _OperationsBuilder(task, design, scene, recipe, candidates, anchors, robot_times).build()
 
 
 def _host_candidates(
@@ -278,8 +312,17 @@ class _OperationsBuilder:
         recipe: Recipe | None,
         candidates: dict[str, tuple[str, ...]] | None,
         anchors: tuple[str, ...] | None,
+        robot_times: RobotTimes | None = None,
     ) -> None:
         self.task, self.design, self.scene, self.recipe = task, design, scene, recipe
+        # Measured robot times (tmp.robot_times): given, or the scene's when it asks for
+        # them and the recipe is known; None: the nominal templates.
+        self.times = robot_times
+        if robot_times is None and recipe is not None:
+            self.times = measured(task, design, scene, recipe)
+        self.sources: dict[str, tuple[OptionSource, ...]] = {}
+        self.spot_ops: dict[str, list[str]] = defaultdict(list)  # E -> its measured spot ops
+        self.span_args: list[tuple[str, tuple[str, ...], tuple[Guard, ...]]] = []
         self.cand = _host_candidates(design, recipe, candidates)
         self.spots = [s.name for s in scene.build_spots]
         components = [n for n, _k, _c in design.components]
@@ -360,6 +403,7 @@ class _OperationsBuilder:
         self.add_flat_cuts()
         self.add_neighbour_rules()
         self.add_mating_rules()
+        self.add_spot_choices()
         return self.result()
 
     # ------------------------------------------------------------------ helpers
@@ -375,6 +419,89 @@ class _OperationsBuilder:
     def durations(self, kind: str, where: str, **filters: str | None) -> tuple[AgentOption, ...]:
         """The agent options of an operation, from its most specific template."""
         return _options(template_for(self.task, kind, where, **filters), self.scene)
+
+    def robot(
+        self,
+        op_id: str,
+        e: str,
+        nominal: tuple[AgentOption, ...],
+        at_spot: bool,
+        guard: tuple[Guard, ...],
+    ) -> tuple[AgentOption, ...]:
+        """A robot operation's options: its measured seconds when there are some, one
+        option per spot it works at, each taken only when E is built there (at a spot;
+        ``guard`` is the operation's), else the template's (``nominal``). One that works
+        nowhere is forbidden (into the object) or leaves E no spot (at one,
+        :meth:`add_spot_choices`)."""
+        found = self.times.of(op_id) if self.times is not None else None
+        robots = [o for o in nominal if self._robot_only(o)]
+        if found is None or not robots:
+            return nominal
+        agents = robots[0].agents
+        if not at_spot:
+            if not found:
+                self.forbidden.append(Forbidden(guard, f"{op_id}: its motion is impossible"))
+                return nominal
+            m = found[0]
+            self.sources[op_id] = (OptionSource("motion", _key(m.key), m.seconds),)
+            return (AgentOption(agents, scheduled_seconds(m.seconds)),)
+        self.spot_ops[e].append(op_id)
+        options, sources = [], []
+        for m in sorted(found, key=lambda m: self.spots.index(str(m.spot))):
+            pick = Guard.pick(ids.spot_choice(e), str(m.spot))
+            options.append(AgentOption(agents, scheduled_seconds(m.seconds), guard=(pick,)))
+            sources.append(OptionSource("motion", _key(m.key), m.seconds))
+        if not options:  # works at no spot: E is not built at one (add_spot_choices)
+            return nominal
+        if ids.route_choice(e) in self.route_choices and op_id == ids.move_op(e):
+            # Straight from storage, the move is not measured: the template's time.
+            direct = Guard.pick(ids.route_choice(e), ids.ROUTE_DIRECT)
+            spot = Guard.pick(ids.route_choice(e), ids.ROUTE_SPOT)
+            options = [replace(o, guard=(*o.guard, spot)) for o in options]
+            options.append(replace(robots[0], guard=(direct,)))
+            sources.append(OptionSource("nominal"))
+        self.sources[op_id] = tuple(sources)
+        return tuple(options)
+
+    def _robot_only(self, o: AgentOption) -> bool:
+        kinds = {a.name: a.kind for a in self.scene.agents}
+        return bool(o.agents) and all(kinds.get(a, a) == "robot" for a in o.agents)
+
+    @property
+    def route_choices(self) -> set[str]:
+        return {c.name for c in self.choices if ids.is_route_choice(c.name)}
+
+    def add_spot_choices(self) -> None:
+        """With measured times, each element built at a spot chooses which (``at:E``):
+        its operations there take that spot's seconds, and it holds that spot (a span
+        on the spot's own resource, capacity 1) from its first transfer until its move.
+        A spot where one of its measured operations is impossible is forbidden."""
+        for e, starts, g in self.span_args:
+            works = [
+                s
+                for s in self.spots
+                if all(
+                    any(m.spot == s for m in (self.times.of(op) or ()))  # type: ignore[union-attr]
+                    for op in self.spot_ops[e]
+                )
+            ]
+            choice = ids.spot_choice(e)
+            self.choices.append(Choice(choice, tuple(self.spots)))
+            for s in self.spots:
+                pick = Guard.pick(choice, s)
+                self.spans.append(
+                    Span(
+                        ids.spot_span_at(e, s),
+                        starts,
+                        (ids.move_op(e),),
+                        (s,),
+                        (*g, pick),
+                        f"{s} holds {e} from its first transfer until it moves",
+                    )
+                )
+                if s not in works:
+                    why = f"{e} cannot be built at {s}: a robot operation there is impossible"
+                    self.forbidden.append(Forbidden((*g, pick), why))
 
     def literal(self, p: str, e: str) -> Guard:
         """The order literal "placement P ends before E moves", declared on first use."""
@@ -490,7 +617,13 @@ class _OperationsBuilder:
             Operation(
                 ids.transfer_op(m, loc),
                 "transfer",
-                self.durations("transfer", where, component=self.kind_of[m]),
+                self.robot(
+                    ids.transfer_op(m, loc),
+                    e,
+                    self.durations("transfer", where, component=self.kind_of[m]),
+                    loc == ids.SPOT,
+                    g,
+                ),
                 (ids.STORAGE, zone),
                 g,
                 f"transfer {m}",
@@ -518,7 +651,13 @@ class _OperationsBuilder:
             Operation(
                 ids.transfer_op(x, at),
                 "transfer",
-                self.durations("transfer", where, bracket=btype, slot=slot),
+                self.robot(
+                    ids.transfer_op(x, at),
+                    self.unit(m),
+                    self.durations("transfer", where, bracket=btype, slot=slot),
+                    loc == ids.SPOT,
+                    gx,
+                ),
                 (ids.STORAGE, zone),
                 gx,
                 f"transfer {x}",
@@ -620,7 +759,11 @@ class _OperationsBuilder:
         return fastens
 
     def add_span(self, e: str, starts: Sequence[str], g: tuple[Guard, ...]) -> None:
-        """E holds a build spot of the pool from its first transfer until its move."""
+        """E holds a build spot of the pool from its first transfer until its move (with
+        measured times, the spot it chooses: :meth:`add_spot_choices`)."""
+        if self.times is not None:
+            self.span_args.append((e, tuple(starts), g))
+            return
         self.spans.append(
             Span(
                 ids.spot_span(e),
@@ -642,7 +785,13 @@ class _OperationsBuilder:
             Operation(
                 ids.move_op(e),
                 "move",
-                self.durations("move", "object", component=self.kind_of[e]),
+                self.robot(
+                    ids.move_op(e),
+                    e,
+                    self.durations("move", "object", component=self.kind_of[e]),
+                    True,
+                    self._not_anchor(e),
+                ),
                 (ids.OBJECT,),
                 self._not_anchor(e),
                 f"move {e}",
@@ -677,7 +826,8 @@ class _OperationsBuilder:
         hold = Precedence(
             move, ids.hold_op(e), reason=f"the robot holds {e} as it places it", max_lag=0.0
         )
-        retreat = self.durations("retreat", "object", component=self.kind_of[e])
+        nominal = self.durations("retreat", "object", component=self.kind_of[e])
+        retreat = self.robot(ids.retreat_op(e), e, nominal, True, self._not_anchor(e))
         if all(o.seconds == 0 for o in retreat):
             # The nominal retreat is counted in the move: an operation of no time is left out.
             self.prec.append(hold)
@@ -1035,7 +1185,13 @@ class _OperationsBuilder:
             # one): one pool of capacity len(spots) is exact, since intervals that never
             # overlap more than k at a time can always be given k spots (assign_spots), and
             # it spares the solver the k! relabellings of identical spots.
-            resources=(Resource(SPOTS, len(self.spots)),) if self.spots else (),
+            resources=(
+                tuple(Resource(s, 1) for s in self.spots)
+                if self.times is not None
+                else (Resource(SPOTS, len(self.spots)),)
+                if self.spots
+                else ()
+            ),
             spans=tuple(self.spans),
             orders=tuple(self.orders.values()),
             forbidden=tuple(self.forbidden),
@@ -1052,6 +1208,7 @@ class _OperationsBuilder:
             tuple(self.spots),
             tuple(sorted(self.unit_of.items())),
             tuple(self.cuts),
+            tuple(sorted(self.sources.items())),
         )
 
 
@@ -1073,6 +1230,11 @@ class _Joint:
     def host(self) -> str | None:
         """The one host this candidate is made under, when there is one per host."""
         return self.hosts[0] if self.suffix else None
+
+
+def _key(key: object) -> tuple[tuple[str, object], ...]:
+    """A MotionKey's fields, as plain pairs (what plans.json's ``motion_key`` shows)."""
+    return tuple((f.name, getattr(key, f.name)) for f in dataclasses.fields(key))  # type: ignore[arg-type]
 
 
 def _screws(task: Task, bracket: str, slot: str) -> list[str]:

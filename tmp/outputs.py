@@ -15,7 +15,7 @@ from tmp import ids
 from tmp.operations import OperationsModel, assign_spots
 from tmp.ranked import Plan, Ranking, sequential_time
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 PLANS_JSON = "plans.json"
 """str: The manifest of a run's set of files in ``--out``, written last."""
 
@@ -62,6 +62,7 @@ def plan_document(plan: Plan) -> dict[str, Any]:
     for op in s.operations:
         meaning = om.op(op.id)
         spot = spot_of.get(om.unit(meaning.element)) if meaning.where == "build_spot" else None
+        source = om.source(op.id, op.option)
         operations.append(
             {
                 "id": op.id,
@@ -74,6 +75,9 @@ def plan_document(plan: Plan) -> dict[str, Any]:
                 "after": after[op.id],
                 "zones": [spot if ids.is_build_zone(z) and spot else z for z in zones[op.id]],
                 "spot": spot,
+                "duration_source": source.source,
+                "motion_key": None if source.key is None else dict(source.key),
+                "measured": source.measured,
             }
         )
     agents = []
@@ -135,8 +139,8 @@ def with_spots(om: OperationsModel, schedule: Schedule) -> Schedule:
     spot_of = assign_spots(spans, om.spots)
     renamed = tuple(
         sp
-        if (element := ids.spot_span_element(sp.id)) is None
-        else replace(sp, resource=spot_of[element])
+        if (element := ids.spot_span_element(sp.id)) is None or sp.resource in om.spots
+        else replace(sp, resource=spot_of[element])  # a pooled span: a spot of the pool
         for sp in schedule.spans
     )
     return replace(schedule, spans=renamed)

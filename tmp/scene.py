@@ -45,6 +45,7 @@ class Scene:
     fixtures_hold: bool
     collaborative_tcp_speed: float
     raw: Any = None  # the parsed document, for the stages that read more of it
+    robot_times: str = "nominal"  # "motion": robot durations measured (tmp.robot_times)
 
     @property
     def zones(self) -> tuple[str, ...]:

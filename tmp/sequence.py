@@ -306,7 +306,8 @@ def _decided(om: OperationsModel, order: Sequence[str]) -> tuple[dict[str, str],
     """The choices and order literals of :func:`in_order`'s model that the greedy scheme
     takes as given: elements that may go straight from storage do, each element takes
     the approach the elements placed before it allow, and an order literal holds when
-    its ``before`` element comes first in ``order``."""
+    its ``before`` element comes first in ``order``. The other elements' spot choices
+    (measured times) are left to the greedy: it tries each spot."""
     rank = {e: k for k, e in enumerate(order)}
     choices = {c.name: c.options[0] for c in om.model.choices if len(c.options) == 1}
     choices.update(
@@ -316,6 +317,13 @@ def _decided(om: OperationsModel, order: Sequence[str]) -> tuple[dict[str, str],
         approach = approach_in(om, e, set(order[:k]))
         if approach:
             choices[ids.approach_choice(e)] = approach
+    # The anchor is built in place and a direct element at no spot: their spot choices
+    # (measured times) guard nothing present.
+    direct = [ids.choice_kind(c)[1] for c, o in choices.items() if o == ids.ROUTE_DIRECT]
+    for e in (order[0], *direct):
+        spot = ids.spot_choice(e)
+        if om.options(spot):
+            choices[spot] = om.options(spot)[0]
     element = {i.id: om.unit(i.element) for i in om.info}
     orders = {o.name: rank[element[o.before]] < rank[element[o.after]] for o in om.model.orders}
     return choices, orders

@@ -1,0 +1,125 @@
+"""Measured robot times in the operations model (tmp.robot_times, build_operations).
+
+A stubbed motion layer gives each robot operation a duration per spot (spot_2 fast,
+the others slow); no pybullet. The model lets each element choose its spot, with that
+spot's durations; the solver's and the greedy's schedules pass the validator, each
+operation taking its spot's seconds, and each element holds the spot it chose.
+"""
+
+from __future__ import annotations
+
+from asp.recipes import build_recipe
+from cpsat import SolveParams, solve, validate
+from tests.shipped import SCENE, load
+from tmp import ids
+from tmp.motion.results import MotionKey
+from tmp.operations import build_operations
+from tmp.outputs import plan_document
+from tmp.ranked import Plan
+from tmp.robot_times import Measured, RobotTimes, scheduled_seconds
+from tmp.sequence import greedy_for, in_order, plan_order
+
+SECONDS = {"spot_1": 20.2, "spot_2": 5.1, "spot_3": 30.0}
+IMPOSSIBLE = ("move:D_1", "spot_2")  # D_1 cannot move from spot_2
+
+
+def _stub(om) -> RobotTimes:
+    """Every robot transfer and move of the nominal model, measured: per spot at a spot,
+    else 9.3 s; retreats 2.2 s."""
+    results = []
+    for i in om.info:
+        if i.kind not in ("transfer", "move"):
+            continue
+        part = i.bracket or i.component or i.element
+        if i.where == "object" and i.kind == "transfer":
+            key = MotionKey("transfer", part, part, "object")
+            results.append((i.id, (Measured(None, 9.3, key, ("object",)),)))
+            continue
+        found = tuple(
+            Measured(s, sec, MotionKey(i.kind, part, None, s), ())
+            for s, sec in SECONDS.items()
+            if (i.id, s) != IMPOSSIBLE
+        )
+        results.append((i.id, found))
+        if i.kind == "move":
+            retreat = tuple(
+                Measured(s, 2.2, MotionKey("retreat", part, None, s), ()) for s in SECONDS
+            )
+            results.append((ids.retreat_op(i.element), retreat))
+    return RobotTimes("stub", tuple(results), tuple(SECONDS))
+
+
+def _models():
+    task, design = load("table")
+    whole = build_operations(task, design, SCENE)
+    order = plan_order(task, design, whole)
+    recipe = build_recipe(design, dict(order.hosts))
+    nominal = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,))
+    times = _stub(nominal)
+    om = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,), robot_times=times)
+    return recipe, order, om, times
+
+
+def _check(om, times, s) -> None:
+    assert s is not None and s.makespan is not None
+    assert not validate(om.model, s)
+    chosen = {
+        ids.spot_span_element(sp.id): sp.resource for sp in s.spans if sp.id.startswith("spot:")
+    }
+    for op in s.operations:
+        measured = times.of(op.id)
+        if not measured or op.kind not in ("transfer", "move", "retreat"):
+            continue
+        meaning = om.op(op.id)
+        spot = chosen.get(om.unit(meaning.element)) if meaning.where == "build_spot" else None
+        if op.kind != "transfer" or meaning.where == "build_spot":
+            spot = chosen[om.unit(meaning.element)]
+        (m,) = [m for m in measured if m.spot in (spot, None)]
+        assert op.end - op.start == scheduled_seconds(m.seconds), op.id
+    assert chosen.get("D_1") != "spot_2"  # where its move is impossible
+
+
+def test_each_element_chooses_its_spot_with_that_spots_durations() -> None:
+    recipe, order, om, times = _models()
+    assert om.options(ids.spot_choice("D_1")) == tuple(SECONDS)
+    assert {r.name: r.capacity for r in om.model.resources} == dict.fromkeys(SECONDS, 1)
+    s = solve(om.model, SolveParams(effort=3), explain=False)
+    _check(om, times, s)
+    # The fast spot is used (each element holds it in turn, or the slow ones wait).
+    assert "spot_2" in {sp.resource for sp in s.spans if sp.id.startswith("spot:")}
+    plan = Plan(1, recipe, "", om, om, s, 1)
+    doc = plan_document(plan)
+    by_id = {o["id"]: o for o in doc["operations"]}
+    move = by_id[ids.move_op("D_1")]
+    (spot,) = [sp.resource for sp in s.spans if sp.id.startswith("spot:D_1@")]
+    assert move["duration_source"] == "motion" and move["motion_key"]["spot"] == spot
+    transfer = by_id[ids.transfer_op("D_1", ids.SPOT)]
+    assert transfer["spot"] == spot and transfer["zones"] == ["storage", spot]
+    assert move["measured"] in SECONDS.values()
+    snaps = [o for o in doc["operations"] if o["kind"] == "snap"]
+    assert snaps and all(o["duration_source"] == "template" for o in snaps)
+
+
+def test_the_greedy_decides_the_spots_and_the_validator_agrees() -> None:
+    recipe, order, om, times = _models()
+    s = greedy_for(in_order(om, order.order), order.order)
+    _check(in_order(om, order.order), times, s)
+
+
+def test_a_retreat_is_measured_and_follows_its_hold() -> None:
+    recipe, order, om, times = _models()
+    s = solve(om.model, SolveParams(effort=3), explain=False)
+    at = {op.id: op for op in s.operations}
+    for e in order.order[1:]:
+        r, h = at[ids.retreat_op(e)], at[ids.hold_op(e)]
+        assert r.start == h.end and r.end - r.start == scheduled_seconds(2.2)
+
+
+def test_measured_times_need_a_layout_and_a_workcell(capsys) -> None:
+    """A task without a layout cannot be measured: one line, exit 2."""
+    from tests.shipped import ROOT
+    from tmp.cli import main
+
+    task = str(ROOT / "tasks" / "tiny" / "pair.yaml")
+    assert main(["schedule", task, "--robot-times", "motion", "-q"]) == 2
+    assert "--robot-times motion: the task needs a layout" in capsys.readouterr().err
