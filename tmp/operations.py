@@ -71,7 +71,7 @@ from tmp.mating import (
     scaled,
     with_members,
 )
-from tmp.robot_times import RobotTimes, measured, scheduled_seconds
+from tmp.robot_times import Measured, RobotTimes, measured, scheduled_seconds
 from tmp.scene import Scene
 
 SPOTS = "build_spots"
@@ -444,12 +444,13 @@ class _OperationsBuilder:
                 return nominal
             m = found[0]
             self.sources[op_id] = (OptionSource("motion", _key(m.key), m.seconds),)
-            return (AgentOption(agents, scheduled_seconds(m.seconds)),)
+            return (AgentOption(agents, scheduled_seconds(m.seconds), zones=self.swept(m)),)
         self.spot_ops[e].append(op_id)
         options, sources = [], []
         for m in sorted(found, key=lambda m: self.spots.index(str(m.spot))):
             pick = Guard.pick(ids.spot_choice(e), str(m.spot))
-            options.append(AgentOption(agents, scheduled_seconds(m.seconds), guard=(pick,)))
+            seconds = scheduled_seconds(m.seconds)
+            options.append(AgentOption(agents, seconds, guard=(pick,), zones=self.swept(m)))
             sources.append(OptionSource("motion", _key(m.key), m.seconds))
         if not options:  # works at no spot: E is not built at one (add_spot_choices)
             return nominal
@@ -462,6 +463,14 @@ class _OperationsBuilder:
             sources.append(OptionSource("nominal"))
         self.sources[op_id] = tuple(sources)
         return tuple(options)
+
+    def swept(self, m: Measured) -> tuple[str, ...]:
+        """The zones a measured motion's swept volume enters that the model's other
+        operations use (storage, the object), which its option occupies besides the
+        operation's own: a transfer whose path crosses the object area keeps the human
+        out of it. Work at a spot is in its element's build zone, so another spot's
+        zone crossed is not yet honoured."""
+        return tuple(z for z in (ids.STORAGE, ids.OBJECT) if z in m.zones)
 
     def _robot_only(self, o: AgentOption) -> bool:
         kinds = {a.name: a.kind for a in self.scene.agents}

@@ -21,6 +21,7 @@ from tmp.sequence import greedy_for, in_order, plan_order
 
 SECONDS = {"spot_1": 20.2, "spot_2": 5.1, "spot_3": 30.0}
 IMPOSSIBLE = ("move:D_1", "spot_2")  # D_1 cannot move from spot_2
+SWEPT = {"spot_3": ("storage", "object", "spot_1", "spot_3")}  # spot_3's paths cross the object
 
 
 def _stub(om) -> RobotTimes:
@@ -36,7 +37,7 @@ def _stub(om) -> RobotTimes:
             results.append((i.id, (Measured(None, 9.3, key, ("object",)),)))
             continue
         found = tuple(
-            Measured(s, sec, MotionKey(i.kind, part, None, s), ())
+            Measured(s, sec, MotionKey(i.kind, part, None, s), SWEPT.get(s, ()))
             for s, sec in SECONDS.items()
             if (i.id, s) != IMPOSSIBLE
         )
@@ -98,6 +99,24 @@ def test_each_element_chooses_its_spot_with_that_spots_durations() -> None:
     assert move["measured"] in SECONDS.values()
     snaps = [o for o in doc["operations"] if o["kind"] == "snap"]
     assert snaps and all(o["duration_source"] == "template" for o in snaps)
+
+
+def test_a_path_across_the_object_area_keeps_the_human_out_of_it() -> None:
+    """A measured transfer to spot_3 sweeps the object's zone: taken, it occupies it,
+    so no human operation in the object overlaps it."""
+    recipe, order, om, times = _models()
+    op = next(o for o in om.model.operations if o.id == ids.transfer_op("D_2", ids.SPOT))
+    at3 = [o for o in op.options if any(g.option == "spot_3" for g in o.guard)]
+    assert at3 and at3[0].zones == ("storage", "object")  # the model's zones it enters
+    s = solve(om.model, SolveParams(effort=3), explain=False)
+    _check(om, times, s)
+    model_op = {o.id: o for o in om.model.operations}
+    for t in s.operations:
+        if t.kind != "transfer" or ids.OBJECT not in model_op[t.id].options[t.option].zones:
+            continue
+        for h in s.operations:
+            if "operator" in h.agents and ids.OBJECT in model_op[h.id].zones:
+                assert h.end <= t.start + 1e-9 or t.end <= h.start + 1e-9, (t.id, h.id)
 
 
 def test_the_greedy_decides_the_spots_and_the_validator_agrees() -> None:

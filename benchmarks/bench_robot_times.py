@@ -1,0 +1,100 @@
+"""Plans on nominal and on measured robot times, side by side.
+
+    .venv/bin/python benchmarks/bench_robot_times.py [--objects table,chair]
+        [--effort quick|default|thorough] [--markdown]
+
+For each object (the chair in ``scenes/fixture_any.yaml``, whose fixture holds its
+rail; the others in the default cell), ``coassembly solve``'s ranking
+(:func:`tmp.ranking.rank`) with ``--robot-times nominal`` and ``motion``: the best
+plan's recipe, anchor, makespan, the robot's busy time and the operator's idle time,
+which agent is the bottleneck (the one idle least; both when equal), the spots the plan uses, and the
+wall time (with motion, the surveys of every recipe bounded: cold, or from the motion
+cache at ``$COASSEMBLY_CACHE``). See BENCHMARKS.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+
+from cpsat import SolveParams
+from tmp.effort import effort_from_text
+from tmp.outputs import plan_document
+from tmp.pipeline import load_design
+from tmp.ranking import rank
+from tmp.scene import load_scene
+
+REPO = Path(__file__).resolve().parents[1]
+SCENES = {"chair": "scenes/fixture_any.yaml"}  # the others: the default cell
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--objects", default="table")
+    ap.add_argument("--effort", default="default")
+    ap.add_argument("--markdown", action="store_true")
+    args = ap.parse_args(argv)
+    effort = effort_from_text(args.effort)
+    rows = []
+    for name in args.objects.split(","):
+        task, design = load_design(REPO / "tasks" / f"{name}.yaml")
+        base = load_scene(REPO / SCENES.get(name, "scenes/default.yaml"))
+        for times in ("nominal", "motion"):
+            scene = replace(base, robot_times=times)
+            started = time.perf_counter()
+            ranking = rank(
+                task,
+                design,
+                scene,
+                SolveParams(effort=effort.solve_seconds),
+                top=1,
+                limit=effort.max_recipes,
+                plan_effort=effort.plan_seconds,
+            )
+            wall = time.perf_counter() - started
+            rows.append(_row(name, times, ranking, wall))
+            print(" | ".join(str(v) for v in rows[-1]), file=sys.stderr, flush=True)
+    head = "| object | robot times | recipe | anchor | makespan | robot busy | operator idle | bottleneck | spots | wall |"
+    print(head if args.markdown else head.replace("|", " "))
+    if args.markdown:
+        print("|" + "---|" * 10)
+    for r in rows:
+        print("| " + " | ".join(str(v) for v in r) + " |")
+    return 0
+
+
+def _row(name: str, times: str, ranking, wall: float) -> tuple:
+    if not ranking.plans:
+        return (name, times, "no plan", "", "", "", "", "", ranking.reason[:80], f"{wall:.1f} s")
+    plan = ranking.plans[0]
+    doc = plan_document(plan)
+    busy = {a["kind"]: a for a in doc["agents"]}
+    robot, human = busy["robot"], busy["human"]
+    neck = (
+        "robot"
+        if robot["idle"] < human["idle"]
+        else "human"
+        if human["idle"] < robot["idle"]
+        else "both (equal idle)"
+    )
+    spots = sorted({o["spot"] for o in doc["operations"] if o["spot"]})
+    return (
+        name,
+        times,
+        plan.recipe.id,
+        doc["anchor"],
+        f"{plan.makespan:.1f} s ({doc['status']})",
+        f"{robot['busy']:.1f} s",
+        f"{human['idle']:.1f} s",
+        neck,
+        ", ".join(spots),
+        f"{wall:.1f} s",
+    )
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
