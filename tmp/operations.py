@@ -438,13 +438,17 @@ class _OperationsBuilder:
         if found is None or not robots:
             return nominal
         agents = robots[0].agents
+        # A human (or joint) option of the template stays as it is.
+        others = tuple(o for o in nominal if not self._robot_only(o))
+        kept = tuple(OptionSource("template") for _o in others)
         if not at_spot:
             if not found:
                 self.forbidden.append(Forbidden(guard, f"{op_id}: its motion is impossible"))
                 return nominal
             m = found[0]
-            self.sources[op_id] = (OptionSource("motion", _key(m.key), m.seconds),)
-            return (AgentOption(agents, scheduled_seconds(m.seconds), zones=self.swept(m)),)
+            self.sources[op_id] = (OptionSource("motion", _key(m.key), m.seconds), *kept)
+            seconds = scheduled_seconds(m.seconds)
+            return (AgentOption(agents, seconds, zones=self.swept(m)), *others)
         self.spot_ops[e].append(op_id)
         options, sources = [], []
         for m in sorted(found, key=lambda m: self.spots.index(str(m.spot))):
@@ -454,15 +458,19 @@ class _OperationsBuilder:
             sources.append(OptionSource("motion", _key(m.key), m.seconds))
         if not options:  # works at no spot: E is not built at one (add_spot_choices)
             return nominal
-        if ids.route_choice(e) in self.route_choices and op_id == ids.move_op(e):
-            # Straight from storage, the move is not measured: the template's time.
+        if ids.route_choice(e) in self.route_choices and op_id in (
+            ids.move_op(e),
+            ids.retreat_op(e),
+        ):
+            # Straight from storage, the move (and its retreat) is not measured: the
+            # template's time.
             direct = Guard.pick(ids.route_choice(e), ids.ROUTE_DIRECT)
             spot = Guard.pick(ids.route_choice(e), ids.ROUTE_SPOT)
             options = [replace(o, guard=(*o.guard, spot)) for o in options]
             options.append(replace(robots[0], guard=(direct,)))
             sources.append(OptionSource("nominal"))
-        self.sources[op_id] = tuple(sources)
-        return tuple(options)
+        self.sources[op_id] = (*sources, *kept)
+        return (*options, *others)
 
     def swept(self, m: Measured) -> tuple[str, ...]:
         """The zones a measured motion's swept volume enters that the model's other
@@ -835,7 +843,10 @@ class _OperationsBuilder:
         hold = Precedence(
             move, ids.hold_op(e), reason=f"the robot holds {e} as it places it", max_lag=0.0
         )
-        nominal = self.durations("retreat", "object", component=self.kind_of[e])
+        try:
+            nominal = self.durations("retreat", "object", component=self.kind_of[e])
+        except OperationsError:  # a task without the defaults nor a retreat: none of its own
+            nominal = tuple(replace(o, seconds=0.0) for o in self.durations("move", "object"))
         retreat = self.robot(ids.retreat_op(e), e, nominal, True, self._not_anchor(e))
         if all(o.seconds == 0 for o in retreat):
             # The nominal retreat is counted in the move: an operation of no time is left out.

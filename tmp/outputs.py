@@ -51,7 +51,7 @@ def plan_document(plan: Plan) -> dict[str, Any]:
     s = plan.schedule
     om = plan.scheduled_in
     after = waits_for(om, s)
-    zones = {op.id: list(op.zones) for op in om.model.operations}
+    model_ops = {op.id: op for op in om.model.operations}
     spot_of = {
         element: sp.resource
         for sp in with_spots(om, s).spans
@@ -63,6 +63,9 @@ def plan_document(plan: Plan) -> dict[str, Any]:
         meaning = om.op(op.id)
         spot = spot_of.get(om.unit(meaning.element)) if meaning.where == "build_spot" else None
         source = om.source(op.id, op.option)
+        taken = model_ops[op.id]
+        # The operation's zones and those its option occupies (a measured path's).
+        zones = list(dict.fromkeys((*taken.zones, *taken.options[op.option].zones)))
         operations.append(
             {
                 "id": op.id,
@@ -73,7 +76,7 @@ def plan_document(plan: Plan) -> dict[str, Any]:
                 "start": op.start,
                 "end": op.end,
                 "after": after[op.id],
-                "zones": [spot if ids.is_build_zone(z) and spot else z for z in zones[op.id]],
+                "zones": [spot if ids.is_build_zone(z) and spot else z for z in zones],
                 "spot": spot,
                 "duration_source": source.source,
                 "motion_key": None if source.key is None else dict(source.key),

@@ -107,6 +107,10 @@ def _rank(
         return Ranking(task.name, "enumerate", (), 0, 0, 0, None, "", reason=first.reason)
     few = not many and first.enumerated <= ENUMERATE_LIMIT and not first.truncated
     chosen = method or ("enumerate" if few else "choose")
+    if chosen == "choose" and scene.robot_times == "motion":
+        # Its whole model has the hosts as choices: no recipe, so no motion to measure.
+        why = "not yet: measured robot times with the choose method (a task of many recipes)"
+        return Ranking(task.name, chosen, (), None, None, 0, None, "", reason=why)
     if chosen == "enumerate":
         if not few:
             first = enumerate_recipes(

@@ -262,6 +262,8 @@ def greedy_for(
     """
     rank = {e: k for k, e in enumerate(order)}
     choices, orders = _decided(om, order)
+    if _forbidden_now(om, choices, orders):
+        return None  # e.g. the anchor's motion onto the pedestal is impossible
     mover = {
         a.id: max((om.unit(a.host or ""), om.unit(a.other)), key=lambda e: rank.get(e, -1))
         for a in om.assemblies
@@ -300,6 +302,15 @@ def polish(
     :func:`greedy_for` gives it: never longer."""
     choices, orders = _decided(om, order)
     return improve_priorities(om.model, choices, orders, start, tries, seed, deadline)
+
+
+def _forbidden_now(om: OperationsModel, choices: dict[str, str], orders: dict[str, bool]) -> bool:
+    """Whether a forbidden combination already holds under the choices and orders the
+    greedy scheme takes as given (it checks only those it decides itself)."""
+    return any(
+        all(g.is_set(choices, orders) and g.holds(choices, orders) for g in rule.guards)
+        for rule in om.model.forbidden
+    )
 
 
 def _decided(om: OperationsModel, order: Sequence[str]) -> tuple[dict[str, str], dict[str, bool]]:

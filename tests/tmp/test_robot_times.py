@@ -95,7 +95,8 @@ def test_each_element_chooses_its_spot_with_that_spots_durations() -> None:
     (spot,) = [sp.resource for sp in s.spans if sp.id.startswith("spot:D_1@")]
     assert move["duration_source"] == "motion" and move["motion_key"]["spot"] == spot
     transfer = by_id[ids.transfer_op("D_1", ids.SPOT)]
-    assert transfer["spot"] == spot and transfer["zones"] == ["storage", spot]
+    swept = ["object"] if "object" in SWEPT.get(spot, ()) else []  # the path's zones too
+    assert transfer["spot"] == spot and transfer["zones"] == ["storage", spot, *swept]
     assert move["measured"] in SECONDS.values()
     snaps = [o for o in doc["operations"] if o["kind"] == "snap"]
     assert snaps and all(o["duration_source"] == "template" for o in snaps)
@@ -142,3 +143,44 @@ def test_measured_times_need_a_layout_and_a_workcell(capsys) -> None:
     task = str(ROOT / "tasks" / "tiny" / "pair.yaml")
     assert main(["schedule", task, "--robot-times", "motion", "-q"]) == 2
     assert "--robot-times motion: the task needs a layout" in capsys.readouterr().err
+
+
+def test_an_anchor_whose_transfer_is_impossible_has_no_schedule() -> None:
+    """The anchor's motion onto the pedestal is impossible: the model forbids it, the
+    solver finds none and the greedy scheme gives none (it used to ignore the rule)."""
+    recipe, order, om, times = _models()
+    task, design = load("table")
+    anchor_in = ids.transfer_op(order.anchor, ids.OBJECT)
+    broken = RobotTimes(
+        "stub", tuple((k, () if k == anchor_in else v) for k, v in times.results), times.spots
+    )
+    om2 = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,), robot_times=broken)
+    assert greedy_for(in_order(om2, order.order), order.order) is None
+    assert solve(om2.model, SolveParams(effort=3), explain=False).makespan is None
+
+
+def test_a_human_option_of_the_template_stays_beside_the_measured_ones() -> None:
+    from dataclasses import replace as dc_replace
+
+    from asp.templates import OperationTemplate
+
+    task, design = load("table")
+    both = OperationTemplate("transfer", (("robot", 8.0), ("human", 6.0)), source="test")
+    task = dc_replace(task, operations=(*task.operations, both))
+    recipe, order, _om, times = _models()
+    om = build_operations(task, design, SCENE, recipe, anchors=(order.anchor,), robot_times=times)
+    op = next(o for o in om.model.operations if o.id == ids.transfer_op("D_1", ids.SPOT))
+    assert ("operator",) in [o.agents for o in op.options] or ("human",) in [
+        o.agents for o in op.options
+    ]
+    assert [om.source(op.id, k).source for k in range(len(op.options))].count("motion") == 3
+
+
+def test_a_task_without_the_default_templates_still_builds_with_holds() -> None:
+    """With ``operations.defaults: false`` and no retreat template, no retreat."""
+    from dataclasses import replace as dc_replace
+
+    task, design = load("table")
+    task = dc_replace(task, operations=tuple(t for t in task.operations if t.kind != "retreat"))
+    om = build_operations(task, design, SCENE)
+    assert not [o for o in om.model.operations if o.kind == "retreat"]
