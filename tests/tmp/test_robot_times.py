@@ -184,3 +184,37 @@ def test_a_task_without_the_default_templates_still_builds_with_holds() -> None:
     task = dc_replace(task, operations=tuple(t for t in task.operations if t.kind != "retreat"))
     om = build_operations(task, design, SCENE)
     assert not [o for o in om.model.operations if o.kind == "retreat"]
+
+
+def test_an_element_straight_from_storage_keeps_the_templates_move_and_retreat() -> None:
+    """An element that may host nothing may go straight from storage (route:E=direct):
+    its move and retreat are not measured, so each has the template's option for that
+    route beside the measured ones for a spot; the greedy's schedule validates."""
+    from asp.recipes import enumerate_recipes
+
+    task, design = load("shelf")
+
+    def routed_with_order(r):
+        om = build_operations(task, design, SCENE, r)
+        routes = any(ids.is_route_choice(c.name) for c in om.model.choices)
+        return routes and plan_order(task, design, om).order
+
+    recipe = next(
+        r for r in enumerate_recipes(task, design, limit=0).recipes if routed_with_order(r)
+    )
+    nominal = build_operations(task, design, SCENE, recipe)
+    (route,) = [c.name for c in nominal.model.choices if ids.is_route_choice(c.name)][:1]
+    e = ids.choice_kind(route)[1]
+    om = build_operations(task, design, SCENE, recipe, robot_times=_stub(nominal))
+    direct = ids.ROUTE_DIRECT
+    for op_id in (ids.move_op(e), ids.retreat_op(e)):
+        op = next(o for o in om.model.operations if o.id == op_id)
+        routed = [o for o in op.options if any(g.name == route for g in o.guard)]
+        assert [g.option for o in routed for g in o.guard if g.name == route].count(direct) == 1
+        assert len(routed) == len(op.options)  # every option says which route it is for
+    order = plan_order(task, design, om)
+    anchored = build_operations(
+        task, design, SCENE, recipe, anchors=(order.anchor,), robot_times=_stub(nominal)
+    )
+    s = greedy_for(in_order(anchored, order.order), order.order)
+    assert s is not None and not validate(in_order(anchored, order.order).model, s)
