@@ -1,7 +1,7 @@
 """Plans on nominal and on measured robot times, side by side.
 
     .venv/bin/python benchmarks/bench_robot_times.py [--objects table,chair]
-        [--effort quick|default|thorough] [--markdown]
+        [--effort quick|default|thorough] [--human 0.8,1,1.2] [--markdown]
 
 For each object (the chair in ``scenes/fixture_any.yaml``, whose fixture holds its
 rail; the others in the default cell), ``coassembly solve``'s ranking
@@ -9,12 +9,15 @@ rail; the others in the default cell), ``coassembly solve``'s ranking
 plan's recipe, anchor, makespan, the robot's busy time and the operator's idle time,
 which agent is the bottleneck (the one idle least; both when equal), the spots the plan uses, and the
 wall time (with motion, the surveys of every recipe bounded: cold, or from the motion
-cache at ``$COASSEMBLY_CACHE``). See BENCHMARKS.md.
+cache at ``$COASSEMBLY_CACHE``). ``--human`` scales every human time of the task's
+templates (the joint hold's too) by each factor given, to see whether the bottleneck
+moves. See BENCHMARKS.md.
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import sys
 import time
 from collections.abc import Sequence
@@ -36,12 +39,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--objects", default="table")
     ap.add_argument("--effort", default="default")
+    ap.add_argument("--human", default="1", help="factors for the human times, e.g. 0.8,1,1.2")
     ap.add_argument("--markdown", action="store_true")
     args = ap.parse_args(argv)
     effort = effort_from_text(args.effort)
     rows = []
-    for name in args.objects.split(","):
+    for name, factor in itertools.product(args.objects.split(","), args.human.split(",")):
         task, design = load_design(REPO / "tasks" / f"{name}.yaml")
+        task = _human_times(task, float(factor))
         base = load_scene(REPO / SCENES.get(name, "scenes/default.yaml"))
         for times in ("nominal", "motion"):
             scene = replace(base, robot_times=times)
@@ -56,7 +61,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 plan_effort=effort.plan_seconds,
             )
             wall = time.perf_counter() - started
-            rows.append(_row(name, times, ranking, wall))
+            rows.append(_row(f"{name} (human x{float(factor):g})", times, ranking, wall))
             print(" | ".join(str(v) for v in rows[-1]), file=sys.stderr, flush=True)
     head = "| object | robot times | recipe | anchor | makespan | robot busy | operator idle | bottleneck | spots | wall |"
     print(head if args.markdown else head.replace("|", " "))
@@ -65,6 +70,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     for r in rows:
         print("| " + " | ".join(str(v) for v in r) + " |")
     return 0
+
+
+def _human_times(task, factor: float):
+    """The task with every template's human seconds times ``factor``."""
+    if factor == 1.0:
+        return task
+    scaled = tuple(
+        replace(t, agents=tuple((a, s * factor if a == "human" else s) for a, s in t.agents))
+        for t in task.operations
+    )
+    return replace(task, operations=scaled)
 
 
 def _row(name: str, times: str, ranking, wall: float) -> tuple:
