@@ -31,6 +31,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from tmp.memo import ObjectMemo
+
 if TYPE_CHECKING:
     from asp.design import Design
     from asp.task import Task
@@ -40,7 +42,7 @@ if TYPE_CHECKING:
 MEMO_SIZE = 32
 """int: How many (task, design, scene) reports :func:`fixture_report` keeps."""
 
-_memo: dict[tuple[int, int, int], tuple[Task, Design, Scene, AnchorReport | None]] = {}
+_memo: ObjectMemo[AnchorReport | None] = ObjectMemo(MEMO_SIZE)
 
 
 def fixture_report(task: Task, design: Design, scene: Scene) -> AnchorReport | None:
@@ -55,16 +57,7 @@ def fixture_report(task: Task, design: Design, scene: Scene) -> AnchorReport | N
     LayoutError
         When the task's layout cannot be turned into poses.
     """
-    key = (id(task), id(design), id(scene))
-    hit = _memo.get(key)
-    # The entry holds the three objects, so no other object can have their ids meanwhile.
-    if hit is not None and hit[0] is task and hit[1] is design and hit[2] is scene:
-        return hit[3]
-    report = _report(task, design, scene)
-    if len(_memo) >= MEMO_SIZE:
-        _memo.pop(next(iter(_memo)))
-    _memo[key] = (task, design, scene, report)
-    return report
+    return _memo.get((task, design, scene), None, lambda: _report(task, design, scene))
 
 
 def fixture_anchors(task: Task, design: Design, scene: Scene) -> tuple[str, ...] | None:

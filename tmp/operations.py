@@ -158,7 +158,7 @@ class OperationsModel:
             return found[option]
         op = self._op_by_id[op_id]
         kinds = {a.name: a.kind for a in self.model.agents}
-        robot = all(kinds.get(a, a) == "robot" for a in op.options[option].agents)
+        robot = _robot_only(op.options[option], kinds)
         nominal = robot and op.kind in ("transfer", "move", "retreat")
         return OptionSource("nominal" if nominal else "template")
 
@@ -321,6 +321,7 @@ class _OperationsBuilder:
         if robot_times is None and recipe is not None:
             self.times = measured(task, design, scene, recipe)
         self.sources: dict[str, tuple[OptionSource, ...]] = {}
+        self.agent_kinds = {a.name: a.kind for a in scene.agents}
         self.spot_ops: dict[str, list[str]] = defaultdict(list)  # E -> its measured spot ops
         self.span_args: list[tuple[str, tuple[str, ...], tuple[Guard, ...]]] = []
         self.cand = _host_candidates(design, recipe, candidates)
@@ -434,12 +435,12 @@ class _OperationsBuilder:
         nowhere is forbidden (into the object) or leaves E no spot (at one,
         :meth:`add_spot_choices`)."""
         found = self.times.of(op_id) if self.times is not None else None
-        robots = [o for o in nominal if self._robot_only(o)]
+        robots = [o for o in nominal if _robot_only(o, self.agent_kinds)]
         if found is None or not robots:
             return nominal
         agents = robots[0].agents
         # A human (or joint) option of the template stays as it is.
-        others = tuple(o for o in nominal if not self._robot_only(o))
+        others = tuple(o for o in nominal if not _robot_only(o, self.agent_kinds))
         kept = tuple(OptionSource("template") for _o in others)
         if not at_spot:
             if not found:
@@ -479,10 +480,6 @@ class _OperationsBuilder:
         out of it. Work at a spot is in its element's build zone, so another spot's
         zone crossed is not yet honoured."""
         return tuple(z for z in (ids.STORAGE, ids.OBJECT) if z in m.zones)
-
-    def _robot_only(self, o: AgentOption) -> bool:
-        kinds = {a.name: a.kind for a in self.scene.agents}
-        return bool(o.agents) and all(kinds.get(a, a) == "robot" for a in o.agents)
 
     @property
     def route_choices(self) -> set[str]:
@@ -1250,6 +1247,11 @@ class _Joint:
     def host(self) -> str | None:
         """The one host this candidate is made under, when there is one per host."""
         return self.hosts[0] if self.suffix else None
+
+
+def _robot_only(option: AgentOption, kinds: dict[str, str]) -> bool:
+    """Whether an option is the robots' alone (its agents named or by kind)."""
+    return bool(option.agents) and all(kinds.get(a, a) == "robot" for a in option.agents)
 
 
 def _key(key: object) -> tuple[tuple[str, object], ...]:

@@ -26,6 +26,8 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
 
+from tmp.memo import ObjectMemo
+
 if TYPE_CHECKING:
     from asp.design import Design
     from asp.recipes import Recipe
@@ -82,8 +84,10 @@ class RobotTimes:
         return dict(self.results)
 
 
-_memo: dict[tuple[int, int, int, str], tuple[Task, Design, Scene, RobotTimes]] = {}
 MEMO_SIZE = 64
+"""int: How many recipes' measured times :func:`measured` keeps."""
+
+_memo: ObjectMemo[RobotTimes] = ObjectMemo(MEMO_SIZE)
 
 
 def measured(
@@ -97,15 +101,9 @@ def measured(
     (``scene.robot_times == "motion"``), else None (the nominal templates)."""
     if scene.robot_times != MOTION:
         return None
-    key = (id(task), id(design), id(scene), recipe.id)
-    hit = _memo.get(key)
-    if hit is not None and hit[0] is task and hit[1] is design and hit[2] is scene:
-        return hit[3]
-    times = _survey(task, design, scene, recipe, progress)
-    if len(_memo) >= MEMO_SIZE:
-        _memo.pop(next(iter(_memo)))
-    _memo[key] = (task, design, scene, times)
-    return times
+    return _memo.get(
+        (task, design, scene), recipe.id, lambda: _survey(task, design, scene, recipe, progress)
+    )
 
 
 def _survey(
