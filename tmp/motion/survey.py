@@ -95,8 +95,7 @@ def survey(
     hold = not cell.fixtures_hold
     spots = tuple(s.name for s in cell.build_spots)
     bodies = [u.body for u in geo.units(recipe)]
-    anchor_ok = {b: anchors is None or b in anchors for b in bodies}
-    moved = [b for b in bodies if anchors is None or tuple(anchors) != (b,)]
+    moved, anchor_ok = _roles(bodies, anchors)
     setup = _Setup(task, design, scene, recipe, None if cache is None else str(cache.root), moved)
     layout_storage(geo.parts, cell.storage)  # a cell that cannot hold the parts fails here
     with contextlib.ExitStack() as stack:
@@ -149,10 +148,18 @@ def instance_count(
     units = object_geometry(task, design).units(recipe)
     unit_of = {c: u.body for u in units for c in u.components}
     spots, per_spot = len(cell.build_spots), 3 if not cell.fixtures_hold else 2
-    moved = {u.body: anchors is None or tuple(anchors) != (u.body,) for u in units}
-    holds = {u.body: anchors is None or u.body in anchors for u in units}
-    n = sum(spots * per_spot * moved[b] + holds[b] for b in moved)
-    return n + sum(spots * moved[unit_of[h]] + holds[unit_of[h]] for _x, h in recipe.hosts)
+    moved, holds = _roles([u.body for u in units], anchors)
+    n = sum(spots * per_spot * (b in moved) + holds[b] for b in holds)
+    return n + sum(spots * (unit_of[h] in moved) + holds[unit_of[h]] for _x, h in recipe.hosts)
+
+
+def _roles(
+    bodies: Sequence[str], anchors: Sequence[str] | None
+) -> tuple[list[str], dict[str, bool]]:
+    """The elements that a plan may build at a spot and move (all but the only possible
+    anchor), and whether each may be the anchor (``anchors`` None: any may)."""
+    moved = [b for b in bodies if anchors is None or tuple(anchors) != (b,)]
+    return moved, {b: anchors is None or b in anchors for b in bodies}
 
 
 @dataclass(frozen=True)
@@ -197,8 +204,7 @@ def _job(world: Cell, job: tuple[str, tuple]) -> tuple[Any, list[str], tuple[int
     """Plan one job: an element at a spot (its turn and operations), an anchor's
     transfer, or a bracket's transfer to a bay; with its progress lines and the cache's
     (hits, misses, rejected, stores) it took."""
-    c = world.cache
-    before = (c.hits, c.misses, c.rejected, c.stores) if c is not None else (0, 0, 0, 0)
+    before = _counts(world.cache)
     lines: list[str] = []
     kind, args = job
     result: Any
@@ -210,14 +216,17 @@ def _job(world: Cell, job: tuple[str, tuple]) -> tuple[Any, list[str], tuple[int
     else:
         bracket, spot, turn = args
         result = world.transfer_to_bay(bracket, spot, turn)
-    after = (c.hits, c.misses, c.rejected, c.stores) if c is not None else (0, 0, 0, 0)
-    counts = (
-        after[0] - before[0],
-        after[1] - before[1],
-        after[2] - before[2],
-        after[3] - before[3],
-    )
+    counts = tuple(a - b for a, b in zip(_counts(world.cache), before, strict=True))
     return result, lines, counts  # type: ignore[return-value]
+
+
+COUNTS = ("hits", "misses", "rejected", "stores")
+"""The :class:`MotionCache` counters a worker's jobs add to the parent's."""
+
+
+def _counts(cache: MotionCache | None) -> tuple[int, ...]:
+    """A cache's counters (none: zeros)."""
+    return tuple(0 if cache is None else getattr(cache, name) for name in COUNTS)
 
 
 @contextlib.contextmanager
@@ -250,10 +259,8 @@ class _Runner:
         for line in lines:
             say(line)
         if self.cache is not None and self.pool is not None:
-            self.cache.hits += counts[0]
-            self.cache.misses += counts[1]
-            self.cache.rejected += counts[2]
-            self.cache.stores += counts[3]
+            for name, n in zip(COUNTS, counts, strict=True):
+                setattr(self.cache, name, getattr(self.cache, name) + n)
         return result
 
 
