@@ -18,6 +18,8 @@ from tmp.bounds import ramp_up_idle, recipe_bound, with_bound
 from tmp.budget import order_conflicts
 from tmp.mating import flat_units
 from tmp.operations import OperationsModel, build_operations
+from tmp.replay import MAX_ROUNDS, Replay, motion_replay, raised, requests_of
+from tmp.robot_times import RobotTimes, measured
 from tmp.scene import Scene
 from tmp.sequence import plan_order
 from tmp.symmetry import canonical, mirror, start_orders, symmetry_group
@@ -55,6 +57,7 @@ def schedule_one(
     *,
     cutoff: float = math.inf,
     explain: bool = True,
+    robot_times: RobotTimes | None = None,
 ) -> tuple[OperationsModel, Schedule] | None:
     """The best schedule of one recipe, validated: branch and bound over the anchor.
 
@@ -69,11 +72,13 @@ def schedule_one(
     infeasible) or pruned; its bound is the least of what was proven per anchor. None
     when ``cutoff`` pruned every anchor: no schedule of this recipe beats it. Without
     ``explain``, a recipe with no schedule is not explained (the ranking does not need
-    to know why).
+    to know why). ``robot_times``: the measured times to build on (None: the scene's,
+    :func:`tmp.robot_times.measured`).
     """
     elements = anchors(task, design, scene, recipe)
     models = {
-        a: with_bound(build_operations(task, design, scene, recipe, anchors=(a,))) for a in elements
+        a: with_bound(build_operations(task, design, scene, recipe, (a,), robot_times=robot_times))
+        for a in elements
     }
     order = sorted(elements, key=lambda a: (models[a].model.known_lower_bound, a))
     best: tuple[OperationsModel, Schedule] | None = None
@@ -115,7 +120,7 @@ def schedule_one(
     if best is None:
         if bounds and closed and min(bounds) >= cutoff - 1e-9:
             return None
-        om = with_bound(build_operations(task, design, scene, recipe))
+        om = with_bound(build_operations(task, design, scene, recipe, robot_times=robot_times))
         if not explain and last is not None:
             return om, replace(
                 last, status=SolveStatus.INFEASIBLE if closed else SolveStatus.TIMEOUT
@@ -128,6 +133,45 @@ def schedule_one(
     status = SolveStatus.OPTIMAL if closed or bound >= s.makespan - 1e-9 else SolveStatus.FEASIBLE
     gap = (s.makespan - bound) / s.makespan if s.makespan else 0.0
     return om, replace(s, status=status, lower_bound=bound, gap=gap)
+
+
+def schedule_replayed(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipe: Recipe,
+    params: SolveParams,
+    *,
+    cutoff: float = math.inf,
+    explain: bool = True,
+    robot_times: RobotTimes | None = None,
+    replay: Replay | None = None,
+) -> tuple[OperationsModel, Schedule] | None:
+    """:func:`schedule_one`, and on measured robot times the motion-schedule loop
+    (:mod:`tmp.replay`): the plan's moves and object-bay transfers replayed with what it
+    has in place, raised or forbidden where they changed, and the recipe solved again,
+    until a round changes nothing. The model returned carries the last round's replays
+    and the number of rounds; a recipe still changing after :data:`tmp.replay.MAX_ROUNDS`
+    rounds has no schedule (``timeout``: the rounds are part of the effort). ``robot_times`` (default: the scene's) and ``replay``
+    (default: in the simulated cell) are for tests."""
+    times = robot_times or measured(task, design, scene, recipe)
+    if times is None:
+        return schedule_one(task, design, scene, recipe, params, cutoff=cutoff, explain=explain)
+    run = replay or motion_replay(task, design, scene, recipe)
+    for round_ in range(1, MAX_ROUNDS + 1):
+        result = schedule_one(
+            task, design, scene, recipe, params, cutoff=cutoff, explain=explain, robot_times=times
+        )
+        if result is None or not result[1].status.has_solution:
+            return result
+        om, s = result
+        requests = requests_of(om, s, times)
+        times, report, changed = raised(times, requests, run(requests), s)
+        if not changed:
+            return replace(om, replayed=report, rounds=round_), s
+    # Unsettled: the last schedule is below some replayed duration, so it is no plan.
+    unsettled = replace(no_schedule(om.model, params), status=SolveStatus.TIMEOUT)
+    return replace(om, replayed=report, rounds=MAX_ROUNDS), unsettled
 
 
 def _solve_anchor(

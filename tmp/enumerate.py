@@ -16,10 +16,11 @@ from asp.recipes import Recipe
 from asp.strategies import automorphisms, strategy_id
 from asp.task import Task
 from cpsat import Schedule, SolveParams, SolveStatus, cut
-from tmp.best_schedule import schedule_one
+from tmp.best_schedule import schedule_replayed
 from tmp.bounds import recipe_bound
 from tmp.operations import OperationsModel, build_operations
 from tmp.ranked import Plan, Ranking
+from tmp.robot_times import MOTION
 from tmp.scene import Scene
 from tmp.symmetry import mirror
 
@@ -58,7 +59,8 @@ def rank_enumerated(
     own strategy's best, so neither is scheduled. The ranking is proven when the plans
     are optimal and every recipe scheduled but not chosen has a proven bound no better
     than what it had to beat. Each recipe is scheduled by
-    :func:`tmp.best_schedule.schedule_one` with ``params``; ``sample`` recipes drawn at
+    :func:`tmp.best_schedule.schedule_replayed` with ``params`` (on measured robot
+    times, the motion-schedule loop); ``sample`` recipes drawn at
     random (``params.seed``) are scheduled whatever their bounds, for the spread. With
     ``limit``, at most that many recipes are scheduled (mirror images are free); the
     rest are reported as unproven when their bounds could have let them rank. When
@@ -141,11 +143,13 @@ def _branch_and_bound(
             if d.bound >= own - 1e-9:
                 done[i] = replace(d, why="its strategy has a schedule at its bound")
                 continue
+        # On measured times each recipe's loop replays its own motions: no twin stands in.
         twin = next(
             (
                 x
                 for x in done[:i]
-                if x.strategy == d.strategy
+                if scene.robot_times != MOTION
+                and x.strategy == d.strategy
                 and x.result is not None
                 and not x.mirror_of
                 and mirror(design, x.recipe, full[x.recipe.id], d.recipe, full[d.recipe.id])
@@ -164,7 +168,9 @@ def _branch_and_bound(
             f"{task.name}: scheduling recipe {d.recipe.id} (#{count + 1}, bound "
             f"{d.bound:.1f}); best so far {_best_so_far(best, top)}"
         )
-        result = schedule_one(task, design, scene, d.recipe, params, cutoff=cutoff, explain=False)
+        result = schedule_replayed(
+            task, design, scene, d.recipe, params, cutoff=cutoff, explain=False
+        )
         count += 1
         if result is None:
             done[i] = replace(d, why="no anchor beats what it had to")

@@ -141,7 +141,12 @@ def assembly_subtask(assembly: str) -> str:
 
 def order_literal(before: str, element: str) -> str:
     """The order literal "operation ``before`` ends before ``element`` moves"."""
-    return f"{before}<{move_op(element)}"
+    return ends_before(before, move_op(element))
+
+
+def ends_before(before: str, after: str) -> str:
+    """The order literal "operation ``before`` ends before operation ``after`` starts"."""
+    return f"{before}<{after}"
 
 
 # -- operations -----------------------------------------------------------------------

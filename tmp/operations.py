@@ -31,6 +31,7 @@ from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 from asp.design import Connection, Design
 from asp.geometry import object_direction
@@ -73,6 +74,9 @@ from tmp.mating import (
 )
 from tmp.robot_times import Measured, RobotTimes, measured, scheduled_seconds
 from tmp.scene import Scene
+
+if TYPE_CHECKING:
+    from tmp.replay import Replayed
 
 SPOTS = "build_spots"
 """str: The resource that pools the scene's build spots (see assign_spots)."""
@@ -150,6 +154,9 @@ class OperationsModel:
     units: tuple[tuple[str, str], ...] = ()  # member of a flat -> the flat (its base)
     cuts: tuple[HostCut, ...] = ()  # host choices under which a flat cannot be joined
     sources: tuple[tuple[str, tuple[OptionSource, ...]], ...] = ()  # measured ops' options
+    # The motion-schedule loop (tmp.replay): its schedule's replays, and rounds (0: none).
+    replayed: tuple[Replayed, ...] = ()
+    rounds: int = 0
 
     def source(self, op_id: str, option: int) -> OptionSource:
         """Where the seconds of one option of an operation come from."""
@@ -405,6 +412,8 @@ class _OperationsBuilder:
         self.add_neighbour_rules()
         self.add_mating_rules()
         self.add_spot_choices()
+        self.add_spot_zones()
+        self.add_blocked()
         return self.result()
 
     # ------------------------------------------------------------------ helpers
@@ -474,12 +483,62 @@ class _OperationsBuilder:
         return (*options, *others)
 
     def swept(self, m: Measured) -> tuple[str, ...]:
-        """The zones a measured motion's swept volume enters that the model's other
-        operations use (storage, the object), which its option occupies besides the
-        operation's own: a transfer whose path crosses the object area keeps the human
-        out of it. Work at a spot is in its element's build zone, so another spot's
-        zone crossed is not yet honoured."""
-        return tuple(z for z in (ids.STORAGE, ids.OBJECT) if z in m.zones)
+        """The zones a measured motion's swept volume enters, which its option occupies
+        besides the operation's own: storage, the object, and the build spots (a path
+        from storage to one spot may cross another). A transfer whose path crosses the
+        object area keeps the human out of it; one that crosses a spot keeps the human
+        off the work there (:meth:`add_spot_zones`)."""
+        return tuple(z for z in (ids.STORAGE, *self.spots, ids.OBJECT) if z in m.zones)
+
+    def add_blocked(self) -> None:
+        """What the motion-schedule loop found impossible (:class:`tmp.robot_times.Blocked`):
+        the operation at that spot with that anchor, after those placements, forbidden."""
+        for b in self.times.blocked if self.times is not None else ():
+            if b.anchor not in self.anchor_options:
+                continue
+            guards = [Guard.pick(ids.ANCHOR, b.anchor)]
+            if b.spot is not None:
+                guards.append(Guard.pick(ids.spot_choice(self.op_element(b.op)), b.spot))
+            for before in b.before:
+                name = ids.ends_before(before, b.op)
+                self.orders.setdefault(name, OrderLiteral(name, before, b.op))
+                guards.append(Guard.order(name))
+            self.forbidden.append(Forbidden(tuple(guards), f"{b.op}: {b.reason}"))
+
+    def op_element(self, op_id: str) -> str:
+        """The element whose build or move an operation belongs to."""
+        return self.unit(next(i.element for i in self.info if i.id == op_id))
+
+    def add_spot_zones(self) -> None:
+        """Work at a spot is in its element's build zone; where a measured path crosses a
+        spot, the human's work of an element built there also occupies that spot's zone:
+        each of its options taken only at its spot (``at:E``), in that spot's zone."""
+        crossed = {z for op in self.ops for o in op.options for z in o.zones if z in self.spots}
+        if not crossed:
+            return
+        chosen = {e for e, _starts, _g in self.span_args}
+        for k, (op, info) in enumerate(zip(self.ops, self.info, strict=True)):
+            e = self.unit(info.element)
+            if info.where != "build_spot" or e not in chosen:
+                continue
+            given = self.sources.get(op.id)
+            options, sources = [], []
+            for j, o in enumerate(op.options):
+                copies = [o]
+                if not _robot_only(o, self.agent_kinds):
+                    copies = [
+                        replace(
+                            o,
+                            guard=(*o.guard, Guard.pick(ids.spot_choice(e), spot)),
+                            zones=(*o.zones, *((spot,) if spot in crossed else ())),
+                        )
+                        for spot in self.spots
+                    ]
+                options += copies
+                sources += [given[j]] * len(copies) if given else []
+            self.ops[k] = replace(op, options=tuple(options))
+            if given:
+                self.sources[op.id] = tuple(sources)
 
     @property
     def route_choices(self) -> set[str]:

@@ -15,7 +15,7 @@ from tmp import ids
 from tmp.operations import OperationsModel, assign_spots
 from tmp.ranked import Plan, Ranking, sequential_time
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 PLANS_JSON = "plans.json"
 """str: The manifest of a run's set of files in ``--out``, written last."""
 
@@ -58,6 +58,7 @@ def plan_document(plan: Plan) -> dict[str, Any]:
         if (element := ids.spot_span_element(sp.id)) is not None
     }
     assert s.makespan is not None
+    replayed = {r.op: r.replayed for r in om.replayed}
     operations = []
     for op in s.operations:
         meaning = om.op(op.id)
@@ -76,11 +77,14 @@ def plan_document(plan: Plan) -> dict[str, Any]:
                 "start": op.start,
                 "end": op.end,
                 "after": after[op.id],
-                "zones": [spot if ids.is_build_zone(z) and spot else z for z in zones],
+                "zones": list(
+                    dict.fromkeys(spot if ids.is_build_zone(z) and spot else z for z in zones)
+                ),
                 "spot": spot,
                 "duration_source": source.source,
                 "motion_key": None if source.key is None else dict(source.key),
                 "measured": source.measured,
+                "replayed": replayed.get(op.id),
             }
         )
     agents = []
@@ -98,6 +102,7 @@ def plan_document(plan: Plan) -> dict[str, Any]:
         "status": str(s.status),
         "sequential": sequential_time(s),
         "anchor": dict(s.choices)[ids.ANCHOR],
+        "motion_rounds": om.rounds,
         "agents": agents,
         "operations": operations,
     }

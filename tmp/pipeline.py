@@ -178,11 +178,12 @@ def schedule_recipe(
     A recipe with no placement order under the mating rules (tmp.sequence, clingo) has
     no schedule; that is found out first, quickly, and said in words. A
     recipe of up to LARGE_RECIPE operations is scheduled by the branch and bound over
-    its anchors (tmp.best_schedule.schedule_one, ``params`` per solve); a larger one
+    its anchors (tmp.best_schedule.schedule_replayed, ``params`` per solve; on measured
+    robot times with the motion-schedule loop); a larger one
     (the console's) from clingo's placement order (tmp.by_order.schedule_by_order,
     ``params.effort`` in all), since one solve per anchor would take far too long.
     """
-    from tmp.best_schedule import no_schedule, schedule_one
+    from tmp.best_schedule import no_schedule, schedule_replayed
     from tmp.by_order import schedule_by_order
     from tmp.operations import build_operations
     from tmp.sequence import why_no_order
@@ -209,7 +210,7 @@ def schedule_recipe(
         if order.status is OrderStatus.NONE:
             empty = no_schedule(whole.model, params)
             return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))
-        result = schedule_one(task, design, scene, recipe, params)
+        result = schedule_replayed(task, design, scene, recipe, params)
     assert result is not None  # without a cutoff there is always a result
     om, schedule = result
     violations: tuple[str, ...] = ()

@@ -59,6 +59,20 @@ class Measured:
 
 
 @dataclass(frozen=True)
+class Blocked:
+    """A robot operation found impossible (by the motion-schedule loop, tmp.replay) once
+    the operations ``before`` have put their elements in place, with ``anchor`` the
+    anchor, at ``spot`` (None: into the object): forbidden then, and whenever more
+    stands (more in the way never frees a path)."""
+
+    op: str
+    spot: str | None
+    anchor: str
+    before: tuple[str, ...]
+    reason: str
+
+
+@dataclass(frozen=True)
 class RobotTimes:
     """A recipe's measured robot operations: operation id -> its ok results by spot.
 
@@ -69,6 +83,7 @@ class RobotTimes:
     results: tuple[tuple[str, tuple[Measured, ...]], ...]
     spots: tuple[str, ...]
     reason: str = ""
+    blocked: tuple[Blocked, ...] = ()  # learnt by the motion-schedule loop
 
     def of(self, op_id: str) -> tuple[Measured, ...] | None:
         """The ok results of one operation (() when it is impossible everywhere), or None

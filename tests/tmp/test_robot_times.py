@@ -95,8 +95,10 @@ def test_each_element_chooses_its_spot_with_that_spots_durations() -> None:
     (spot,) = [sp.resource for sp in s.spans if sp.id.startswith("spot:D_1@")]
     assert move["duration_source"] == "motion" and move["motion_key"]["spot"] == spot
     transfer = by_id[ids.transfer_op("D_1", ids.SPOT)]
-    swept = ["object"] if "object" in SWEPT.get(spot, ()) else []  # the path's zones too
-    assert transfer["spot"] == spot and transfer["zones"] == ["storage", spot, *swept]
+    # The path's zones too: the object and the other spots it crosses.
+    swept = [z for z in ("storage", *SECONDS, "object") if z in SWEPT.get(spot, ())]
+    assert transfer["spot"] == spot
+    assert transfer["zones"] == list(dict.fromkeys(["storage", spot, *swept]))
     assert move["measured"] in SECONDS.values()
     snaps = [o for o in doc["operations"] if o["kind"] == "snap"]
     assert snaps and all(o["duration_source"] == "template" for o in snaps)
@@ -108,7 +110,7 @@ def test_a_path_across_the_object_area_keeps_the_human_out_of_it() -> None:
     recipe, order, om, times = _models()
     op = next(o for o in om.model.operations if o.id == ids.transfer_op("D_2", ids.SPOT))
     at3 = [o for o in op.options if any(g.option == "spot_3" for g in o.guard)]
-    assert at3 and at3[0].zones == ("storage", "object")  # the model's zones it enters
+    assert at3 and at3[0].zones == ("storage", "spot_1", "spot_3", "object")  # the zones it enters
     s = solve(om.model, SolveParams(effort=3), explain=False)
     _check(om, times, s)
     model_op = {o.id: o for o in om.model.operations}
@@ -117,6 +119,31 @@ def test_a_path_across_the_object_area_keeps_the_human_out_of_it() -> None:
             continue
         for h in s.operations:
             if "operator" in h.agents and ids.OBJECT in model_op[h.id].zones:
+                assert h.end <= t.start + 1e-9 or t.end <= h.start + 1e-9, (t.id, h.id)
+
+
+def test_a_path_across_another_spot_keeps_the_human_off_the_work_there() -> None:
+    """spot_3's paths cross spot_1: while one is taken, no human work on the element
+    built at spot_1 overlaps it (the solver's schedule and the greedy's)."""
+    recipe, order, om, times = _models()
+    s = solve(om.model, SolveParams(effort=3), explain=False)
+    _check(om, times, s)
+    for schedule in (s, greedy_for(in_order(om, order.order), order.order)):
+        _no_human_at_a_crossed_spot(om, schedule)
+
+
+def _no_human_at_a_crossed_spot(om, s) -> None:
+    model_op = {o.id: o for o in om.model.operations}
+    chosen = dict(s.choices)
+    for t in s.operations:
+        if "operator" in t.agents:
+            continue
+        crossed = set(model_op[t.id].options[t.option].zones) & set(SECONDS)
+        for h in s.operations:
+            meaning = om.op(h.id)
+            if "operator" not in h.agents or meaning.where != "build_spot":
+                continue
+            if chosen.get(ids.spot_choice(om.unit(meaning.element))) in crossed:
                 assert h.end <= t.start + 1e-9 or t.end <= h.start + 1e-9, (t.id, h.id)
 
 

@@ -251,21 +251,32 @@ class Cell:
             {"method": "transfer_to_spot", "part": part, "spot": spot, "turn": turn},
         )[0]
 
-    def transfer_to_bay(self, bracket: str, spot: str, turn: int = 0) -> MotionResult:
+    def transfer_to_bay(
+        self, bracket: str, spot: str, turn: int = 0, standing: Sequence[str] = ()
+    ) -> MotionResult:
         """A bracket from storage to its place in a spot's bay, its host and the host's
         other brackets there, in the fullest cell (:meth:`fullest`); or to the
-        object's bay, beside the anchor alone (the object's state is a later issue)."""
+        object's bay, beside its host and the ``standing`` elements in the object (none:
+        the optimistic context the survey plans in; the motion-schedule loop replays it
+        with what a plan has in place)."""
         if spot == "object":
-            return self._transfer_to_bay(bracket, spot, turn, ())
+            return self._transfer_to_bay(bracket, spot, turn, (), standing)
         with self.fullest(spot) as context:
             return self._transfer_to_bay(bracket, spot, turn, context)
 
     def _transfer_to_bay(
-        self, bracket: str, spot: str, turn: int, around: tuple[str, ...]
+        self,
+        bracket: str,
+        spot: str,
+        turn: int,
+        around: tuple[str, ...],
+        standing: Sequence[str] = (),
     ) -> MotionResult:
         unit = self.units[self.unit_of[self.host[bracket]]]
         index = bay_index(unit, bracket)
         context, place = self.bay_scene(bracket, spot, turn)
+        for other in standing:
+            context.update(self.unit_in_object(self.units[other]))
         key = MotionKey(
             "transfer",
             bracket,

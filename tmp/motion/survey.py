@@ -292,6 +292,35 @@ def _element_at(
     return turn, found
 
 
+def replay(
+    task: Task,
+    design: Design,
+    scene: Scene,
+    recipe: Recipe,
+    requests: Sequence[tuple[str, tuple]],
+    progress: Callable[[str], None] | None = None,
+    cache: MotionCache | None = None,
+) -> list[tuple[MotionResult, ...]]:
+    """The motion-schedule loop's replay (:mod:`tmp.replay`): each request planned with
+    the elements a plan has in place standing in the object. ``("move", (body, spot,
+    turn, context, hold))``: an element's move from its spot and, held, its retreat;
+    ``("bay", (bracket, context))``: a bracket's transfer to the object's bay."""
+    say = progress or (lambda _m: None)
+    with Simulation(load_workcell(scene)) as sim:
+        world = Cell(sim, object_geometry(task, design), recipe, cache=cache)
+        out: list[tuple[MotionResult, ...]] = []
+        for kind, args in requests:
+            if kind == "move":
+                body, spot, turn, context, hold = args
+                out.append(tuple(world.move(body, spot, turn, context, hold)))
+            else:
+                body, context = args
+                out.append((world.transfer_to_bay(body, ids.OBJECT, 0, context),))
+            standing = ", ".join(context) or "nothing else"
+            say(f"{task.name}: {kind} of {body} replayed with {standing} in place")
+    return out
+
+
 def element_neighbours(world: Cell) -> dict[str, list[str]]:
     """Each element's neighbours (elements it makes an assembly with), in recipe order."""
     order = list(world.units)

@@ -1,0 +1,147 @@
+"""The motion-schedule loop (tmp.replay, tmp.best_schedule.schedule_replayed).
+
+A stubbed motion layer (no pybullet): the survey's times of tests/tmp/test_robot_times.py,
+and a replay in which a move takes longer the more elements stand in the object, and
+one element's move from spot_1 is impossible once three do. The loop must end; in its
+last schedule no operation is shorter than its replay, checked here against contexts
+read off the schedule independently of tmp.replay; the validator agrees with it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from asp.recipes import build_recipe
+from cpsat import SolveParams, validate
+from tests.shipped import SCENE, load
+from tests.tmp.test_robot_times import _stub
+from tmp import ids
+from tmp.best_schedule import schedule_replayed
+from tmp.operations import build_operations
+from tmp.outputs import plan_document
+from tmp.ranked import Plan
+from tmp.replay import Request
+from tmp.robot_times import RobotTimes, scheduled_seconds
+from tmp.sequence import plan_order
+
+PARAMS = SolveParams(effort=2)
+
+
+def _recipe():
+    task, design = load("table")
+    order = plan_order(task, design, build_operations(task, design, SCENE))
+    recipe = build_recipe(design, dict(order.hosts))
+    times = _stub(build_operations(task, design, SCENE, recipe))
+    # Paths that cross no other spot: the loop is under test here, not the zones.
+    kept = ("storage", "object")
+    results = tuple(
+        (op, tuple(replace(m, zones=tuple(z for z in m.zones if z in kept)) for m in ms))
+        for op, ms in times.results
+    )
+    return task, design, recipe, replace(times, results=results)
+
+
+def _stub_replay(times: RobotTimes, per_element: float, blocked: str | None):
+    """A replay: each operation's survey time plus ``per_element`` s per element standing
+    beyond the anchor; ``blocked``'s move from spot_1 impossible with three standing."""
+    calls: list[list[Request]] = []
+
+    def run(requests):
+        calls.append(list(requests))
+        out = []
+        for r in requests:
+            found = []
+            for op in r.ops:
+                (m,) = [m for m in times.of(op) or () if m.spot == r.spot]
+                extra = per_element * max(0, len(r.context) - 1)
+                if op == ids.move_op(str(blocked)) and r.spot == "spot_1" and len(r.context) >= 3:
+                    found.append((None, "blocked by what stands"))
+                else:
+                    found.append((replace(m, seconds=m.seconds + extra), ""))
+            out.append(tuple(found))
+        return out
+
+    return run, calls
+
+
+def _standing(s, om, op) -> int:
+    """How many elements stand in the object when ``op`` starts (read off the schedule)."""
+    ends = {o.id: o.end for o in s.operations}
+    return 1 + sum(
+        1
+        for e, _n in om.neighbours
+        if e != om.op(op.id).element and ends.get(ids.move_op(e), op.start + 1) <= op.start + 1e-9
+    )
+
+
+def _check_settled(om, s, times: RobotTimes, per_element: float, blocked: str | None) -> None:
+    assert s.status.has_solution
+    assert not validate(om.model, s)
+    assert om.rounds >= 1 and om.replayed
+    chosen = dict(s.choices)
+    for op in s.operations:
+        if op.kind not in ("move", "retreat") or om.source(op.id, op.option).source != "motion":
+            continue
+        e = om.op(op.id).element
+        spot = chosen[ids.spot_choice(e)]
+        (m,) = [m for m in times.of(op.id) or () if m.spot == spot]
+        # The move's context, counted here from the schedule; a retreat's is its move's.
+        mover = next(o for o in s.operations if o.id == ids.move_op(e))
+        n = _standing(s, om, mover)
+        if op.kind == "move" and e == blocked and spot == "spot_1":
+            assert n < 3, "an impossible move was scheduled"
+        replayed = m.seconds + per_element * max(0, n - 1)
+        assert op.end - op.start >= scheduled_seconds(replayed) - 1e-9, op.id
+    for r in om.replayed:
+        assert r.replayed is not None and r.scheduled >= scheduled_seconds(r.replayed) - 1e-9
+
+
+def test_the_loop_raises_what_grew_and_ends_with_no_duration_below_its_replay() -> None:
+    task, design, recipe, times = _recipe()
+    run, calls = _stub_replay(times, 6.0, None)
+    result = schedule_replayed(task, design, SCENE, recipe, PARAMS, robot_times=times, replay=run)
+    assert result is not None
+    om, s = result
+    _check_settled(om, s, times, 6.0, None)
+    assert om.rounds == len(calls) >= 2  # the first schedule was optimistic
+    doc = plan_document(Plan(1, recipe, "", om, om, s, 1))
+    assert doc["motion_rounds"] == om.rounds
+    moves = [o for o in doc["operations"] if o["kind"] == "move"]
+    assert moves and all(o["replayed"] is not None for o in moves)
+    assert all(o["end"] - o["start"] >= o["replayed"] for o in moves)
+
+
+def test_a_move_impossible_in_its_context_is_forbidden_and_the_loop_goes_on() -> None:
+    task, design, recipe, times = _recipe()
+    blocked = "D_3"
+    run, calls = _stub_replay(times, 1.0, blocked)
+    result = schedule_replayed(task, design, SCENE, recipe, PARAMS, robot_times=times, replay=run)
+    assert result is not None
+    om, s = result
+    _check_settled(om, s, times, 1.0, blocked)
+
+
+def test_nothing_grows_and_one_round_settles() -> None:
+    task, design, recipe, times = _recipe()
+    run, calls = _stub_replay(times, 0.0, None)
+    result = schedule_replayed(task, design, SCENE, recipe, PARAMS, robot_times=times, replay=run)
+    assert result is not None
+    om, s = result
+    assert om.rounds == 1 and len(calls) == 1
+    assert all(r.replayed is not None for r in om.replayed)
+
+
+@pytest.mark.slow  # a loop of a few CP-SAT solves per example
+@settings(deadline=None)
+@given(per_element=st.sampled_from([0.5, 2.0, 7.5, 15.0]), blocked=st.sampled_from([None, "D_2"]))
+def test_the_loop_ends_settled_whatever_the_growth(per_element: float, blocked) -> None:
+    task, design, recipe, times = _recipe()
+    run, _calls = _stub_replay(times, per_element, blocked)
+    result = schedule_replayed(task, design, SCENE, recipe, PARAMS, robot_times=times, replay=run)
+    assert result is not None
+    om, s = result
+    _check_settled(om, s, times, per_element, blocked)
