@@ -22,7 +22,7 @@ from tmp.replay import MAX_ROUNDS, Replay, motion_replay, raised, requests_of
 from tmp.robot_times import RobotTimes, measured
 from tmp.scene import Scene
 from tmp.sequence import plan_order
-from tmp.symmetry import canonical, mirror, start_orders, symmetry_group
+from tmp.symmetry import canonical, mirror, orbit_max, start_orders, symmetry_group
 
 
 def no_schedule(model: SchedulingModel, params: SolveParams) -> Schedule:
@@ -151,14 +151,18 @@ def schedule_replayed(
     (:mod:`tmp.replay`): the plan's moves and object-bay transfers replayed with what it
     has in place, raised or forbidden where they changed, and the recipe solved again,
     until a round changes nothing. The model returned carries the last round's replays
-    and the number of rounds; a recipe still changing after :data:`tmp.replay.MAX_ROUNDS`
-    rounds has no schedule (``timeout``: the rounds are part of the effort). ``robot_times`` (default: the scene's) and ``replay``
-    (default: in the simulated cell) are for tests."""
+    and the number of rounds. With ``scene.symmetric_times`` each round's times are
+    rounded up over the symmetry orbits (:func:`tmp.symmetry.orbit_max`). A recipe
+    still changing after :data:`tmp.replay.MAX_ROUNDS` rounds has no schedule
+    (``timeout``: the rounds are part of the effort). ``robot_times`` (default: the
+    scene's) and ``replay`` (default: in the simulated cell) are for tests."""
     times = robot_times or measured(task, design, scene, recipe)
     if times is None:
         return schedule_one(task, design, scene, recipe, params, cutoff=cutoff, explain=explain)
     run = replay or motion_replay(task, design, scene, recipe)
     for round_ in range(1, MAX_ROUNDS + 1):
+        if scene.symmetric_times:
+            times = orbit_max(design, recipe, times)
         result = schedule_one(
             task, design, scene, recipe, params, cutoff=cutoff, explain=explain, robot_times=times
         )

@@ -8,6 +8,7 @@ and warnings to stderr.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -265,6 +266,12 @@ def _add_robot_times(parser: _Parser) -> None:
         help="robot durations: the templates' nominal constants (default, for now) or "
         "measured in simulation (coassembly motion, per spot; cached)",
     )
+    parser.add_argument(
+        "--symmetric-times",
+        action="store_true",
+        help="with measured times: round each robot duration up to the largest over its "
+        "symmetry orbit (interchangeable legs), so symmetric schedules are pruned again",
+    )
 
 
 def _with_robot_times(args: argparse.Namespace, task: Any, design: Any, scene: Any) -> Any:
@@ -280,7 +287,10 @@ def _with_robot_times(args: argparse.Namespace, task: Any, design: Any, scene: A
             "--robot-times motion: the task needs a layout and the scene a workcell "
             "(docs/task-format.md, docs/scene-format.md)"
         )
-    return replace(scene, robot_times=times)
+    symmetric = getattr(args, "symmetric_times", False)
+    if symmetric and times != "motion":
+        raise _BadFlag("--symmetric-times: only with --robot-times motion")
+    return replace(scene, robot_times=times, symmetric_times=symmetric)
 
 
 def _add_effort(parser: _Parser) -> None:
@@ -709,6 +719,8 @@ def _cmd_schedule(args: argparse.Namespace, progress: Progress) -> int:
             "sequential": result.sequential,
             "reason": result.reason,
             **sched.to_dict(timing=False),
+            "motion_rounds": result.operations.rounds,
+            "replayed": [dataclasses.asdict(r) for r in result.operations.replayed],
             "effort": args.effort.name,
             "cut": was_cut,
         }
@@ -736,6 +748,15 @@ def _print_schedule(task: Any, recipe: Any, result: Any) -> None:
     )
     print(f"  anchor {s.choice(ids.ANCHOR)}; {len(s.operations)} operations")
     _print_agents(s)
+    om = result.operations
+    if om.rounds:
+        grew = [r for r in om.replayed if r.replayed is not None]
+        worst = max((r.replayed - r.scheduled for r in grew), default=0.0)
+        print(
+            f"  motion: {om.rounds} round(s) of the motion-schedule loop; {len(grew)} "
+            f"operations replayed with the plan's elements in place, each within its "
+            f"scheduled seconds (closest: {-worst:.2f} s to spare)"
+        )
 
 
 def _print_agents(s: Any) -> None:
@@ -806,6 +827,7 @@ def _cmd_solve(args: argparse.Namespace, progress: Progress) -> int:
         "deterministic": not args.nondeterministic,
         "scene": scene.name,
         "robot_times": scene.robot_times,
+        "symmetric_times": scene.symmetric_times,
         "objective": args.objective,
         "max_recipes": max_recipes,
     }

@@ -20,7 +20,7 @@ from tmp.best_schedule import schedule_replayed
 from tmp.bounds import recipe_bound
 from tmp.operations import OperationsModel, build_operations
 from tmp.ranked import Plan, Ranking
-from tmp.robot_times import MOTION
+from tmp.robot_times import MOTION, measured
 from tmp.scene import Scene
 from tmp.symmetry import mirror
 
@@ -77,6 +77,10 @@ def rank_enumerated(
             say(f"{task.name}: the time limit came after {k} of {len(recipes)} recipes bounded")
             break
         sid = r.strategy or strategy_id(design, group, dict(r.hosts))
+        if scene.robot_times == MOTION:
+            # Measured (or read from the motion cache) once here; the builds reuse it.
+            say(f"{task.name}: the robot's motions of recipe {r.id} ({k + 1}/{len(recipes)})")
+            measured(task, design, scene, r, say)
         full[r.id] = build_operations(task, design, scene, r)
         done.append(Done(r, sid, recipe_bound(full[r.id])))
     say(f"{task.name}: {len(done)} recipes bounded; best-first branch and bound")

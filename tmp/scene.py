@@ -46,6 +46,7 @@ class Scene:
     collaborative_tcp_speed: float
     raw: Any = None  # the parsed document, for the stages that read more of it
     robot_times: str = "nominal"  # "motion": robot durations measured (tmp.robot_times)
+    symmetric_times: bool = False  # measured times rounded up over symmetry orbits
 
     @property
     def zones(self) -> tuple[str, ...]:

@@ -22,6 +22,7 @@ from asp.strategies import Automorphism, act, automorphisms
 from cpsat import Schedule, StartOrder, is_symmetry, maps_onto
 from tmp import ids
 from tmp.operations import OperationsModel
+from tmp.robot_times import Measured, RobotTimes
 
 
 def renaming(design: Design, sigma: Automorphism) -> Callable[[str], str]:
@@ -151,3 +152,36 @@ def mirror(
         ):
             return sigma
     return None
+
+
+def orbit_max(design: Design, recipe: Recipe, times: RobotTimes) -> RobotTimes:
+    """Measured times made symmetric (``--symmetric-times``): each robot operation at
+    each spot takes the largest seconds over its orbit under the design's automorphisms
+    that keep the recipe, the union of the orbit's zones, and is impossible where any
+    image is; what the loop blocked is blocked for every image. Measured durations
+    differ from leg to leg, so exact symmetry detection rarely holds; rounded up, the
+    legs are interchangeable again and the start orders prune (a schedule on these
+    times is valid for the measured ones, the robot waiting where it is early)."""
+    hosts = dict(recipe.hosts)
+    names = [renaming(design, g) for g in automorphisms(design) if act(g, hosts) == hosts]
+    by_id = {op: {m.spot: m for m in ms} for op, ms in times.results}
+    out = []
+    for op, found in times.results:
+        images = [by_id.get(name(op)) for name in names]
+        kept = []
+        for m in found:
+            same = [img.get(m.spot) if img is not None else m for img in images]
+            if any(x is None for x in same):
+                continue  # impossible for an image
+            worst = max(same, key=lambda x: x.seconds)
+            zones = tuple(dict.fromkeys(z for x in same for z in x.zones))
+            kept.append(Measured(m.spot, worst.seconds, m.key, zones))
+        out.append((op, tuple(kept)))
+    blocked = tuple(
+        dict.fromkeys(
+            replace(b, op=name(b.op), anchor=name(b.anchor), before=tuple(map(name, b.before)))
+            for b in times.blocked
+            for name in names
+        )
+    )
+    return replace(times, results=tuple(out), blocked=blocked)
