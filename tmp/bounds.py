@@ -243,6 +243,25 @@ def recipe_bound(om: OperationsModel, ramp: float = 0.0) -> float:
     return max(human_idle_bound(om, ramp), robot_load_bound(om))
 
 
+def human_work_bound(om: OperationsModel) -> float:
+    """A bound that holds whatever the robots' durations: the human-side bound of ``om``
+    with every robot-only option taking no time. Measured robot times are not known
+    before a recipe's motion is planned, and planning it for every recipe only to bound
+    it costs more than scheduling the few that rank (tmp.enumerate)."""
+    kinds = {a.name: a.kind for a in om.model.agents}
+    ops = tuple(
+        replace(
+            op,
+            options=tuple(
+                replace(o, seconds=0.0) if all(kinds.get(a, a) == "robot" for a in o.agents) else o
+                for o in op.options
+            ),
+        )
+        for op in om.model.operations
+    )
+    return human_idle_bound(replace(om, model=replace(om.model, operations=ops)))
+
+
 def with_bound(om: OperationsModel) -> OperationsModel:
     """The model with the recipe's proven bound (:func:`recipe_bound`: the human's side
     or the robots' load) as a known lower bound."""

@@ -17,10 +17,10 @@ from asp.strategies import automorphisms, strategy_id
 from asp.task import Task
 from cpsat import Schedule, SolveParams, SolveStatus, cut
 from tmp.best_schedule import schedule_replayed
-from tmp.bounds import recipe_bound
+from tmp.bounds import human_work_bound, recipe_bound
 from tmp.operations import OperationsModel, build_operations
 from tmp.ranked import Plan, Ranking
-from tmp.robot_times import MOTION, measured
+from tmp.robot_times import MOTION, NOMINAL, measured
 from tmp.scene import Scene
 from tmp.symmetry import mirror
 
@@ -69,6 +69,7 @@ def rank_enumerated(
     strategies to report.
     """
     group = automorphisms(design)
+    motion = scene.robot_times == MOTION
     done: list[Done] = []
     full: dict[str, OperationsModel] = {}  # recipe id -> the recipe's own model
     say(f"{task.name}: {len(recipes)} recipes enumerated; bounding each")
@@ -77,10 +78,12 @@ def rank_enumerated(
             say(f"{task.name}: the time limit came after {k} of {len(recipes)} recipes bounded")
             break
         sid = r.strategy or strategy_id(design, group, dict(r.hosts))
-        if scene.robot_times == MOTION:
-            # Measured (or read from the motion cache) once here; the builds reuse it.
-            say(f"{task.name}: the robot's motions of recipe {r.id} ({k + 1}/{len(recipes)})")
-            measured(task, design, scene, r, say)
+        if motion:
+            # Bounded before its motion is planned, by the human's work alone: only the
+            # recipes scheduled are surveyed.
+            full[r.id] = build_operations(task, design, replace(scene, robot_times=NOMINAL), r)
+            done.append(Done(r, sid, human_work_bound(full[r.id])))
+            continue
         full[r.id] = build_operations(task, design, scene, r)
         done.append(Done(r, sid, recipe_bound(full[r.id])))
     say(f"{task.name}: {len(done)} recipes bounded; best-first branch and bound")
@@ -100,6 +103,8 @@ def rank_enumerated(
         assert d.result is not None
         om, s = d.result
         members = sum(1 for x in done if x.strategy == sid and x.result is not None)  # mirrors too
+        if motion:
+            full[rid] = build_operations(task, design, scene, d.recipe)  # on measured times
         plans.append(
             Plan(
                 k,
@@ -168,6 +173,9 @@ def _branch_and_bound(
             done[i] = replace(d, why="cut")
             continue
         cutoff = math.inf if i in sampled else min(kth, own)
+        if scene.robot_times == MOTION:
+            say(f"{task.name}: the robot's motions of recipe {d.recipe.id} (#{count + 1})")
+            measured(task, design, scene, d.recipe, say)  # the builds reuse it
         say(
             f"{task.name}: scheduling recipe {d.recipe.id} (#{count + 1}, bound "
             f"{d.bound:.1f}); best so far {_best_so_far(best, top)}"

@@ -105,3 +105,28 @@ def test_symmetric_times_need_measured_times(capsys) -> None:
     task = str(ROOT / "tasks" / "table.yaml")
     assert main(["schedule", task, "--symmetric-times", "-q"]) == 2
     assert "--symmetric-times: only with --robot-times motion" in capsys.readouterr().err
+
+
+def test_the_human_work_bound_holds_whatever_the_robot_times() -> None:
+    """The ranking bounds a recipe on measured times before its motion is planned
+    (tmp.bounds.human_work_bound): below the nominal bound, and below the makespan of
+    its schedules on (stub) measured times, even a much faster robot's."""
+    from tmp.bounds import human_work_bound, recipe_bound
+
+    task, design, recipe, _times0 = _times(0.0)
+    nominal = build_operations(task, design, SCENE, recipe, ("P",))
+    bound = human_work_bound(nominal)
+    assert 0 < bound < recipe_bound(nominal)
+    for factor in (0.1,):  # a robot ten times faster than measured
+        times = _times(0.0)[3]
+        fast = replace(
+            times,
+            results=tuple(
+                (op, tuple(replace(m, seconds=m.seconds * factor) for m in ms))
+                for op, ms in times.results
+            ),
+        )
+        om = build_operations(task, design, SCENE, recipe, ("P",), robot_times=fast)
+        s = solve(om.model, SolveParams(effort=3), explain=False)
+        assert s.status.has_solution and s.lower_bound >= 0
+        assert s.makespan >= bound - 1e-9
