@@ -1,15 +1,18 @@
 """Plans on nominal and on measured robot times, side by side.
 
     .venv/bin/python benchmarks/bench_robot_times.py [--objects table,chair]
-        [--effort quick|default|thorough] [--human 0.8,1,1.2] [--markdown]
+        [--effort quick|default|thorough] [--human 0.8,1,1.2]
+        [--times nominal,motion,symmetric] [--markdown]
 
 For each object (the chair in ``scenes/fixture_any.yaml``, whose fixture holds its
 rail; the others in the default cell), ``coassembly solve``'s ranking
 (:func:`tmp.ranking.rank`) with ``--robot-times nominal`` and ``motion``: the best
 plan's recipe, anchor, makespan, the robot's busy time and the operator's idle time,
-which agent is the bottleneck (the one idle least; both when equal), the spots the plan uses, and the
-wall time (with motion, the surveys of every recipe bounded: cold, or from the motion
-cache at ``$COASSEMBLY_CACHE``). ``--human`` scales every human time of the task's
+which agent is the bottleneck (the one idle least; both when equal), the spots the plan
+uses, the motion-schedule loop's rounds and how far its replays grew, and the
+wall time (with motion, the surveys of every recipe scheduled and the loop's replays:
+cold, or from the motion cache at ``$COASSEMBLY_CACHE``). ``symmetric`` is ``motion``
+with ``--symmetric-times``. ``--human`` scales every human time of the task's
 templates (the joint hold's too) by each factor given, to see whether the bottleneck
 moves. See BENCHMARKS.md.
 """
@@ -40,6 +43,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--objects", default="table")
     ap.add_argument("--effort", default="default")
     ap.add_argument("--human", default="1", help="factors for the human times, e.g. 0.8,1,1.2")
+    ap.add_argument(
+        "--times",
+        default="nominal,motion",
+        help="robot times to compare: nominal, motion, symmetric (motion with --symmetric-times)",
+    )
     ap.add_argument("--markdown", action="store_true")
     args = ap.parse_args(argv)
     effort = effort_from_text(args.effort)
@@ -48,8 +56,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         task, design = load_design(REPO / "tasks" / f"{name}.yaml")
         task = _human_times(task, float(factor))
         base = load_scene(REPO / SCENES.get(name, "scenes/default.yaml"))
-        for times in ("nominal", "motion"):
-            scene = replace(base, robot_times=times)
+        for times in args.times.split(","):
+            scene = replace(
+                base,
+                robot_times="nominal" if times == "nominal" else "motion",
+                symmetric_times=times == "symmetric",
+            )
             started = time.perf_counter()
             ranking = rank(
                 task,
@@ -63,10 +75,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             wall = time.perf_counter() - started
             rows.append(_row(f"{name} (human x{float(factor):g})", times, ranking, wall))
             print(" | ".join(str(v) for v in rows[-1]), file=sys.stderr, flush=True)
-    head = "| object | robot times | recipe | anchor | makespan | robot busy | operator idle | bottleneck | spots | wall |"
+    head = "| object | robot times | recipe | anchor | makespan | robot busy | operator idle | bottleneck | spots | loop | wall |"
     print(head if args.markdown else head.replace("|", " "))
     if args.markdown:
-        print("|" + "---|" * 10)
+        print("|" + "---|" * 11)
     for r in rows:
         print("| " + " | ".join(str(v) for v in r) + " |")
     return 0
@@ -85,7 +97,19 @@ def _human_times(task, factor: float):
 
 def _row(name: str, times: str, ranking, wall: float) -> tuple:
     if not ranking.plans:
-        return (name, times, "no plan", "", "", "", "", "", ranking.reason[:80], f"{wall:.1f} s")
+        return (
+            name,
+            times,
+            "no plan",
+            "",
+            "",
+            "",
+            "",
+            "",
+            ranking.reason[:80],
+            "",
+            f"{wall:.1f} s",
+        )
     plan = ranking.plans[0]
     doc = plan_document(plan)
     busy = {a["kind"]: a for a in doc["agents"]}
@@ -98,6 +122,13 @@ def _row(name: str, times: str, ranking, wall: float) -> tuple:
         else "both (equal idle)"
     )
     spots = sorted({o["spot"] for o in doc["operations"] if o["spot"]})
+    # The motion-schedule loop: rounds, and how far the replays grew past the survey.
+    grew = [o["replayed"] - o["measured"] for o in doc["operations"] if o["replayed"] is not None]
+    loop = (
+        f"{doc['motion_rounds']} rounds, replays {min(grew):+.1f} to {max(grew):+.1f} s"
+        if grew
+        else "-"
+    )
     return (
         name,
         times,
@@ -108,6 +139,7 @@ def _row(name: str, times: str, ranking, wall: float) -> tuple:
         f"{human['idle']:.1f} s",
         neck,
         ", ".join(spots),
+        loop,
         f"{wall:.1f} s",
     )
 

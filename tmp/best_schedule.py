@@ -77,7 +77,9 @@ def schedule_one(
     """
     elements = anchors(task, design, scene, recipe)
     models = {
-        a: with_bound(build_operations(task, design, scene, recipe, (a,), robot_times=robot_times))
+        a: with_bound(
+            build_operations(task, design, scene, recipe, anchors=(a,), robot_times=robot_times)
+        )
         for a in elements
     }
     order = sorted(elements, key=lambda a: (models[a].model.known_lower_bound, a))
@@ -154,28 +156,49 @@ def schedule_replayed(
     and the number of rounds. With ``scene.symmetric_times`` each round's times are
     rounded up over the symmetry orbits (:func:`tmp.symmetry.orbit_max`). A recipe
     still changing after :data:`tmp.replay.MAX_ROUNDS` rounds has no schedule
-    (``timeout``: the rounds are part of the effort). ``robot_times`` (default: the
+    (``timeout``, its model's ``rounds`` one more than that: the rounds are part of the
+    effort). The status and bound are those of the first round's optimistic times
+    (:func:`_optimistic_bound`). ``robot_times`` (default: the
     scene's) and ``replay`` (default: in the simulated cell) are for tests."""
     times = robot_times or measured(task, design, scene, recipe)
     if times is None:
         return schedule_one(task, design, scene, recipe, params, cutoff=cutoff, explain=explain)
     run = replay or motion_replay(task, design, scene, recipe)
+    first: float | None = None  # the first round's bound: that of the optimistic times
+    report: tuple = ()
     for round_ in range(1, MAX_ROUNDS + 1):
         if scene.symmetric_times:
             times = orbit_max(design, recipe, times)
         result = schedule_one(
             task, design, scene, recipe, params, cutoff=cutoff, explain=explain, robot_times=times
         )
-        if result is None or not result[1].status.has_solution:
-            return result
+        if result is None:
+            return None
         om, s = result
+        om = replace(om, replayed=report, rounds=round_)
+        if not s.status.has_solution:
+            return om, s
+        first = s.lower_bound if first is None else first
         requests = requests_of(om, s, times)
         times, report, changed = raised(times, requests, run(requests), s)
         if not changed:
-            return replace(om, replayed=report, rounds=round_), s
+            return replace(om, replayed=report), _optimistic_bound(s, first)
     # Unsettled: the last schedule is below some replayed duration, so it is no plan.
     unsettled = replace(no_schedule(om.model, params), status=SolveStatus.TIMEOUT)
-    return replace(om, replayed=report, rounds=MAX_ROUNDS), unsettled
+    return replace(om, replayed=report, rounds=MAX_ROUNDS + 1), unsettled
+
+
+def _optimistic_bound(s: Schedule, first: float) -> Schedule:
+    """The loop's last schedule with the first round's bound: raises and blocks apply
+    in every context, whatever order caused them, so a later round's bound (and its
+    "optimal") holds only for the times as raised; the first round's, on the survey's
+    optimistic times, holds for every schedule the loop can give."""
+    assert s.makespan is not None
+    bound = min(first, s.makespan)
+    if bound >= s.makespan - 1e-9:
+        return replace(s, status=SolveStatus.OPTIMAL, lower_bound=bound, gap=0.0)
+    gap = (s.makespan - bound) / s.makespan if s.makespan else 0.0
+    return replace(s, status=SolveStatus.FEASIBLE, lower_bound=bound, gap=gap)
 
 
 def _solve_anchor(

@@ -614,6 +614,8 @@ def _unanchored(args: argparse.Namespace, task: Any, recipe: Any, scene: Any, re
         "sequential": 0.0,
         "reason": why,
         **empty.to_dict(timing=False),
+        "motion_rounds": 0,
+        "replayed": [],
         "effort": args.effort.name,
         "cut": False,
     }

@@ -498,7 +498,10 @@ class _OperationsBuilder:
                 continue
             guards = [Guard.pick(ids.ANCHOR, b.anchor)]
             if b.spot is not None:
-                guards.append(Guard.pick(ids.spot_choice(self.op_element(b.op)), b.spot))
+                e = self.op_element(b.op)
+                guards.append(Guard.pick(ids.spot_choice(e), b.spot))
+                if ids.route_choice(e) in self.route_choices:  # not its move from storage
+                    guards.append(Guard.pick(ids.route_choice(e), ids.ROUTE_SPOT))
             for before in b.before:
                 name = ids.ends_before(before, b.op)
                 self.orders.setdefault(name, OrderLiteral(name, before, b.op))
@@ -513,7 +516,14 @@ class _OperationsBuilder:
         """Work at a spot is in its element's build zone; where a measured path crosses a
         spot, the human's work of an element built there also occupies that spot's zone:
         each of its options taken only at its spot (``at:E``), in that spot's zone."""
-        crossed = {z for op in self.ops for o in op.options for z in o.zones if z in self.spots}
+        # A path's own spot is not a crossing: the work there is its element's.
+        crossed = {
+            z
+            for op in self.ops
+            for o in op.options
+            for z in o.zones
+            if z in self.spots and all(g.option != z for g in o.guard)
+        }
         if not crossed:
             return
         chosen = {e for e, _starts, _g in self.span_args}

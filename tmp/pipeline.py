@@ -186,6 +186,7 @@ def schedule_recipe(
     from tmp.best_schedule import no_schedule, schedule_replayed
     from tmp.by_order import schedule_by_order
     from tmp.operations import build_operations
+    from tmp.replay import MAX_ROUNDS
     from tmp.sequence import why_no_order
 
     whole = build_operations(task, design, scene, recipe)
@@ -213,6 +214,9 @@ def schedule_recipe(
         result = schedule_replayed(task, design, scene, recipe, params)
     assert result is not None  # without a cutoff there is always a result
     om, schedule = result
+    if om.rounds > MAX_ROUNDS and not schedule.status.has_solution:
+        why = f"the motion-schedule loop did not settle in {MAX_ROUNDS} rounds"
+        return Scheduled(om, schedule, (), 0.0, why)
     violations: tuple[str, ...] = ()
     sequential = 0.0
     if schedule.status in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE):

@@ -92,10 +92,11 @@ def requests_of(om: OperationsModel, s: Schedule, times: RobotTimes) -> list[Req
             motion = ("move", (e, spot, m.key.turn, context, held))
             out.append(Request((op.id, *((retreat,) if held else ())), spot, context, motion))
         elif meaning.kind == "transfer" and meaning.where == "object" and meaning.bracket:
-            context = standing(op.start, om.unit(meaning.element))[1:]
-            if context:  # with nothing but its host in place it is what the survey planned
-                context = (anchor, *context)
-                out.append(Request((op.id,), None, context, ("bay", (meaning.bracket, context))))
+            # Its host is the anchor, there with its own brackets in the bay already.
+            others = standing(op.start, om.unit(meaning.element))[1:]
+            if others:  # with nothing but its host in place it is what the survey planned
+                motion = ("bay", (meaning.bracket, others))
+                out.append(Request((op.id,), None, (anchor, *others), motion))
     return out
 
 
@@ -117,17 +118,20 @@ def raised(
     for req, found in zip(requests, results, strict=True):
         for op, (m, why) in zip(req.ops, found, strict=True):
             report.append(Replayed(op, req.spot, req.context, seconds[op], m and m.seconds, why))
-            at = [k for k, x in enumerate(by_id[op]) if x.spot == req.spot]
-            if m is None:
-                if op == req.ops[0]:  # (a retreat whose move is impossible is moot)
-                    blocked.append(_blocked(req, op, why))
-                    changed = True
-                continue
-            old = by_id[op][at[0]]
+        failed = [why for m, why in found if m is None]
+        if failed:
+            # A move (or its retreat) impossible: the move is blocked in this context.
+            blocked.append(_blocked(req, req.ops[0], failed[0]))
+            changed = True
+            continue
+        for op, (m, _why) in zip(req.ops, found, strict=True):
+            assert m is not None
+            k = next(k for k, x in enumerate(by_id[op]) if x.spot == req.spot)
+            old = by_id[op][k]
             zones = tuple(dict.fromkeys((*old.zones, *m.zones)))
             if scheduled_seconds(m.seconds) > seconds[op] + 1e-9 or set(zones) != set(old.zones):
-                keep = m if m.seconds >= old.seconds else replace(old, key=m.key)
-                by_id[op][at[0]] = replace(keep, seconds=max(m.seconds, old.seconds), zones=zones)
+                # The longer of the two, with its own key; the zones of both.
+                by_id[op][k] = replace(m if m.seconds >= old.seconds else old, zones=zones)
                 changed = True
     results_out = tuple((op, tuple(ms)) for op, ms in by_id.items())
     out = replace(times, results=results_out, blocked=(*times.blocked, *blocked))

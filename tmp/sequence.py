@@ -336,5 +336,11 @@ def _decided(om: OperationsModel, order: Sequence[str]) -> tuple[dict[str, str],
         if om.options(spot):
             choices[spot] = om.options(spot)[0]
     element = {i.id: om.unit(i.element) for i in om.info}
-    orders = {o.name: rank[element[o.before]] < rank[element[o.after]] for o in om.model.orders}
+    # Only "P ends before E moves" follows from the order; the loop's literals before a
+    # transfer into the object (tmp.replay) are the greedy's to find out.
+    orders = {
+        o.name: rank[element[o.before]] < rank[element[o.after]]
+        for o in om.model.orders
+        if om.op(o.after).kind == "move"
+    }
     return choices, orders

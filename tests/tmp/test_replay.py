@@ -145,3 +145,41 @@ def test_the_loop_ends_settled_whatever_the_growth(per_element: float, blocked) 
     assert result is not None
     om, s = result
     _check_settled(om, s, times, per_element, blocked)
+
+
+def test_a_blocked_move_from_every_spot_leaves_the_move_from_storage() -> None:
+    """A move blocked at every spot forbids building the element at a spot, not its move
+    straight from storage (nominal, never replayed)."""
+    from cpsat import Forbidden, Guard, solve
+    from tmp.robot_times import Blocked
+
+    task, design = load("table")
+    hosts = {f"T{k}": f"D_{k}" for k in range(1, 5)} | {f"F{k}": f"D_{k}" for k in range(1, 5)}
+    recipe = build_recipe(design, hosts)
+    a = "D_1"
+    times = _stub(build_operations(task, design, SCENE, recipe, anchors=(a,)))
+    spots = [s.name for s in SCENE.build_spots]
+    blocked = tuple(Blocked(ids.move_op("P"), sp, a, (), "stub") for sp in spots)
+    om = build_operations(
+        task, design, SCENE, recipe, anchors=(a,), robot_times=replace(times, blocked=blocked)
+    )
+    direct = Forbidden((Guard.pick(ids.route_choice("P"), ids.ROUTE_SPOT),), "direct")
+    params = SolveParams(effort=10)
+    s = solve(replace(om.model, forbidden=(*om.model.forbidden, direct)), params, explain=False)
+    assert s.status.has_solution
+    assert dict(s.choices)[ids.route_choice("P")] == ids.ROUTE_DIRECT
+    spot = replace(direct, guards=(Guard.pick(ids.route_choice("P"), ids.ROUTE_DIRECT),))
+    t = solve(replace(om.model, forbidden=(*om.model.forbidden, spot)), params, explain=False)
+    assert t.status.value == "infeasible"
+
+
+def test_each_anchors_model_has_that_anchor_alone() -> None:
+    """schedule_one's branch and bound builds one model per anchor the fixture holds."""
+    from tests.shipped import ANY
+    from tmp.best_schedule import schedule_one
+
+    task, design, recipe, _times = _recipe()
+    result = schedule_one(task, design, ANY, recipe, SolveParams(effort=1))
+    assert result is not None
+    om, s = result
+    assert om.options(ids.ANCHOR) == (dict(s.choices)[ids.ANCHOR],)

@@ -274,9 +274,7 @@ class Cell:
     ) -> MotionResult:
         unit = self.units[self.unit_of[self.host[bracket]]]
         index = bay_index(unit, bracket)
-        context, place = self.bay_scene(bracket, spot, turn)
-        for other in standing:
-            context.update(self.unit_in_object(self.units[other]))
+        context, place = self.bay_scene(bracket, spot, turn, standing)
         key = MotionKey(
             "transfer",
             bracket,
@@ -308,11 +306,12 @@ class Cell:
             )[0]
 
     def bay_scene(
-        self, bracket: str, spot: str, turn: int = 0
+        self, bracket: str, spot: str, turn: int = 0, standing: Sequence[str] = ()
     ) -> tuple[dict[str, Transform], Transform]:
         """Where a bracket goes in a spot's bay (or the object's), and what stands there
-        when it does: its host (at the spot, turned, or in the object) and the host's
-        other brackets in their bay places."""
+        when it does: its host (at the spot, turned, or in the object), the host's
+        other brackets in their bay places, and in the object the ``standing`` elements
+        other than the host, assembled."""
         unit = self.units[self.unit_of[self.host[bracket]]]
         if spot == "object":
             frame, bay = self.cell.object_area.pose.matrix, self.cell.object_area.bracket_bay
@@ -324,6 +323,9 @@ class Cell:
                 for n, m in self.unit_at_spot(unit, spot, turn).items()
                 if n not in unit.brackets
             }
+        for other in standing if spot == "object" else ():
+            if self.units[other] is not unit:
+                context.update(self.unit_in_object(self.units[other]))
         places = bracket_bay_poses(frame, bay, self.geo.spec(bracket))
         for other in unit.brackets:
             if other != bracket:

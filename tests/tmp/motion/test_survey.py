@@ -239,3 +239,31 @@ def test_worker_processes_plan_the_same_operations(tmp_path: Path) -> None:
         docs.append(doc)
     assert len(docs[0]["operations"]) == instance_count(task, design, scene, recipe, ("P",))
     assert docs[0] == docs[1]
+
+
+def test_a_replayed_object_bay_transfer_has_the_other_elements_standing() -> None:
+    """The loop's replay of a bracket's transfer into the object's bay
+    (Cell.bay_scene with ``standing``): the other elements stand assembled; the host
+    and its other brackets stay as the survey has them, the bracket carried not placed."""
+    from tmp.motion.layout import object_geometry
+    from tmp.motion.requests import Cell
+    from tmp.motion.sim import Simulation
+
+    scene = load_scene_or_default(None)
+    task, design = load_design(ROOT / "tasks" / "table.yaml")
+    from asp.recipes import build_recipe
+
+    hosts = {f"T{k}": "P" for k in range(1, 5)} | {f"F{k}": f"D_{k}" for k in range(1, 5)}
+    recipe = build_recipe(design, hosts)  # the top hosts every T
+    with Simulation(load_workcell(scene)) as sim:
+        world = Cell(sim, object_geometry(task, design), recipe)
+        unit = world.units["P"]
+        bracket, other = unit.brackets[0], unit.brackets[1]
+        alone, place = world.bay_scene(bracket, "object")
+        leg = next(b for b in world.units if b != "P")
+        replayed, place2 = world.bay_scene(bracket, "object", 0, ("P", leg))
+        assert bracket not in alone and bracket not in replayed
+        assert np.allclose(place, place2)
+        assert np.allclose(replayed[other], alone[other])  # still in its bay place
+        assert set(alone) < set(replayed)
+        assert set(world.units[leg].components) <= set(replayed) - set(alone)
