@@ -175,7 +175,14 @@ def _branch_and_bound(
         cutoff = math.inf if i in sampled else min(kth, own)
         if scene.robot_times == MOTION:
             say(f"{task.name}: the robot's motions of recipe {d.recipe.id} (#{count + 1})")
-            measured(task, design, scene, d.recipe, say)  # the builds reuse it
+            times = measured(task, design, scene, d.recipe, say)  # the builds reuse it
+            if times is not None and not times.carried_out:
+                # The cell cannot carry it out: no schedule to look for. Its survey
+                # counts towards the limit, since it is the cost.
+                count += 1
+                done[i] = replace(d, why=f"{UNCARRIED}: {times.reason}")
+                say(f"{task.name}: recipe {d.recipe.id} {UNCARRIED}: {times.reason}")
+                continue
         say(
             f"{task.name}: scheduling recipe {d.recipe.id} (#{count + 1}, bound "
             f"{d.bound:.1f}); best so far {_best_so_far(best, top)}"
@@ -233,7 +240,11 @@ def _ranking(
         reason="" if plans else _reason(done),
         proven=bool(plans) and not unproven and not cut_short,
         unproven=tuple(sorted(set(unproven))),
-        pruned=sum(1 for d in done if d.result is None and d.why not in _LEFT),
+        pruned=sum(
+            1
+            for d in done
+            if d.result is None and d.why not in _LEFT and not d.why.startswith(UNCARRIED)
+        ),
         unscheduled=sum(1 for d in done if d.why in _LEFT),
         mirrors=sum(1 for d in done if d.mirror_of),
         cut=cut_short,
@@ -271,6 +282,14 @@ def _reason(done: list[Done]) -> str:
     ]
     if any(d.why == "cut" for d in done) or not done:
         return "the time limit came before a plan was found"
+    uncarried = [d for d in done if d.why.startswith(UNCARRIED)]
+    if uncarried and all(d.why.startswith(UNCARRIED) or d.why == "limit" for d in done):
+        left = sum(1 for d in done if d.why == "limit")
+        more = f"; {left} more not tried within --max-recipes" if left else ""
+        return (
+            f"none of the {_count(len(uncarried), 'recipe')} tried can be carried out in "
+            f"this cell{more}: {uncarried[0].why[len(UNCARRIED) + 2 :]}"
+        )
     left = sum(1 for d in done if d.why == "limit")
     if timed_out or left:
         return (
@@ -281,6 +300,9 @@ def _reason(done: list[Done]) -> str:
         )
     return "no recipe has a schedule (every one is infeasible; see coassembly schedule)"
 
+
+UNCARRIED = "cannot be carried out in this cell"
+"""The start of the ``why`` of a recipe whose survey says the cell cannot carry it out."""
 
 _LEFT = ("limit", "cut")
 """The ``why`` of recipes left unscheduled by the search's end, not by their bounds."""

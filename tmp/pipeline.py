@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from asp.design import Design, derive_designs
@@ -187,8 +187,16 @@ def schedule_recipe(
     from tmp.by_order import schedule_by_order
     from tmp.operations import build_operations
     from tmp.replay import MAX_ROUNDS
+    from tmp.robot_times import NOMINAL, measured
     from tmp.sequence import why_no_order
 
+    times = measured(task, design, scene, recipe)
+    if times is not None and not times.carried_out:
+        nominal = build_operations(task, design, replace(scene, robot_times=NOMINAL), recipe)
+        empty = no_schedule(nominal.model, params)
+        return Scheduled(
+            nominal, empty, (), 0.0, f"cannot be carried out in this cell: {times.reason}"
+        )
     whole = build_operations(task, design, scene, recipe)
     if len(whole.model.operations) > LARGE_RECIPE:
         result = schedule_by_order(task, design, scene, recipe, params, own=whole)

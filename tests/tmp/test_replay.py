@@ -183,3 +183,25 @@ def test_each_anchors_model_has_that_anchor_alone() -> None:
     assert result is not None
     om, s = result
     assert om.options(ids.ANCHOR) == (dict(s.choices)[ids.ANCHOR],)
+
+
+def test_a_recipe_the_cell_cannot_carry_out_is_not_scheduled(monkeypatch) -> None:
+    """On measured times a recipe whose survey says the cell cannot carry it out is
+    reported with the survey's reason, by `schedule` and by the ranking, unscheduled."""
+    import tmp.robot_times as robot_times
+    from tmp.pipeline import schedule_recipe
+    from tmp.ranking import rank
+
+    def survey(task, design, scene, recipe, progress):
+        return RobotTimes(recipe.id, (), ("spot_1",), reason="D_9 is out of reach (stub)")
+
+    monkeypatch.setattr(robot_times, "_survey", survey)
+    task, design, recipe, _times = _recipe()
+    scene = replace(SCENE, robot_times="motion")
+    done = schedule_recipe(task, design, recipe, scene, PARAMS)
+    assert not done.schedule.status.has_solution
+    assert done.reason == "cannot be carried out in this cell: D_9 is out of reach (stub)"
+    ranking = rank(task, design, scene, PARAMS, top=1, limit=3)
+    assert not ranking.plans and ranking.pruned == 0
+    assert ranking.reason.startswith("none of the 3 recipes tried can be carried out")
+    assert ranking.reason.endswith("D_9 is out of reach (stub)")
