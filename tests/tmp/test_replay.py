@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 from asp.recipes import build_recipe
 from cpsat import SolveParams, validate
+from tests.generators import designs
 from tests.shipped import SCENE, load
 from tests.tmp.test_robot_times import _stub
 from tmp import ids
@@ -205,3 +206,36 @@ def test_a_recipe_the_cell_cannot_carry_out_is_not_scheduled(monkeypatch) -> Non
     assert not ranking.plans and ranking.pruned == 0
     assert ranking.reason.startswith("none of the 3 recipes tried can be carried out")
     assert ranking.reason.endswith("D_9 is out of reach (stub)")
+
+
+@settings(deadline=None)
+@given(
+    designs(max_brackets=3),
+    st.data(),
+    st.floats(0.0, 6.0),
+)
+def test_on_generated_tasks_the_loop_settles_and_the_validator_agrees(gen, data, grow) -> None:
+    """Generated tasks in a cell whose fixture holds anything, a stub survey with a time
+    per spot, and a replay whose moves grow ``grow`` s per element in place: the loop
+    ends with a schedule the validator accepts (or none), never below a replay."""
+    from asp.design import derive_designs
+    from asp.recipes import enumerate_recipes
+    from asp.task import parse_task
+    from tests.generators import task_document
+    from tests.shipped import ANY
+
+    task = parse_task(task_document(gen), "generated.yaml")
+    design = derive_designs(task).designs[0]
+    recipe = data.draw(st.sampled_from(enumerate_recipes(task, design, limit=20).recipes))
+    times = _stub(build_operations(task, design, ANY, recipe))
+    run, _calls = _stub_replay(times, grow, None)
+    result = schedule_replayed(
+        task, design, ANY, recipe, SolveParams(effort=1), robot_times=times, replay=run
+    )
+    assert result is not None
+    om, s = result
+    if not s.status.has_solution:
+        return
+    assert not validate(om.model, s)
+    for r in om.replayed:
+        assert r.replayed is not None and r.scheduled >= scheduled_seconds(r.replayed) - 1e-9
