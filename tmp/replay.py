@@ -15,6 +15,7 @@ changes nothing, every scheduled duration is at least its replayed one.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
@@ -95,7 +96,7 @@ def requests_of(om: OperationsModel, s: Schedule, times: RobotTimes) -> list[Req
             # Its host is the anchor, there with its own brackets in the bay already.
             others = standing(op.start, om.unit(meaning.element))[1:]
             if others:  # with nothing but its host in place it is what the survey planned
-                motion = ("bay", (meaning.bracket, others))
+                motion = ("bay-replay", (meaning.bracket, others))
                 out.append(Request((op.id,), None, (anchor, *others), motion))
     return out
 
@@ -159,9 +160,9 @@ def motion_replay(
         from tmp.motion.cache import MotionCache
         from tmp.motion.survey import replay
 
-        done = replay(
-            task, design, scene, recipe, [r.motion for r in requests], progress, MotionCache()
-        )
+        motion = [r.motion for r in requests]
+        jobs = os.cpu_count() or 1
+        done = replay(task, design, scene, recipe, motion, progress, MotionCache(), jobs)
         return [tuple(_measured(r) for r in results) for results in done]
 
     return run

@@ -189,12 +189,19 @@ def digest(value: Any) -> str:
     return hashlib.sha256(canonical_json(value).encode("ascii")).hexdigest()
 
 
+ORCHESTRATION = ("survey.py", "render.py")
+"""The motion modules left out of :func:`code_digest`: they choose which requests to
+plan and draw results; how one request is planned depends on neither."""
+
+
 @lru_cache(maxsize=1)
 def code_digest() -> str:
-    """The sha256 of every ``tmp/motion/*.py``, by name, read as bytes (once per process:
-    the code that runs is the code that was imported)."""
+    """The sha256 of every ``tmp/motion/*.py`` but :data:`ORCHESTRATION`, by name, read
+    as bytes (once per process: the code that runs is the code that was imported)."""
     h = hashlib.sha256()
     for path in sorted(MOTION_DIR.glob("*.py")):
+        if path.name in ORCHESTRATION:
+            continue
         data = path.read_bytes()
         h.update(f"{path.name}\0{len(data)}\0".encode())
         h.update(data)

@@ -202,8 +202,8 @@ def _run_job(job: tuple[str, tuple]) -> tuple[Any, list[str], tuple[int, int, in
 
 def _job(world: Cell, job: tuple[str, tuple]) -> tuple[Any, list[str], tuple[int, int, int, int]]:
     """Plan one job: an element at a spot (its turn and operations), an anchor's
-    transfer, or a bracket's transfer to a bay; with its progress lines and the cache's
-    (hits, misses, rejected, stores) it took."""
+    transfer, a bracket's transfer to a bay, or one of the loop's replays (:func:`replay`);
+    with its progress lines and the cache's (hits, misses, rejected, stores) it took."""
     before = _counts(world.cache)
     lines: list[str] = []
     kind, args = job
@@ -213,6 +213,14 @@ def _job(world: Cell, job: tuple[str, tuple]) -> tuple[Any, list[str], tuple[int
         result = _element_at(world, body, spot, context, hold, lines.append)
     elif kind == "anchor":
         result = world.transfer_anchor(args[0])
+    elif kind == "move":  # the loop's replays
+        body, spot, turn, context, hold = args
+        result = world.move(body, spot, turn, context, hold)
+        lines.append(f"{body}@{spot}: move replayed with {', '.join(context)} in place")
+    elif kind == "bay-replay":
+        bracket, context = args
+        result = (world.transfer_to_bay(bracket, ids.OBJECT, 0, context),)
+        lines.append(f"{bracket}: transfer replayed with {', '.join(context)} in place")
     else:
         bracket, spot, turn = args
         result = world.transfer_to_bay(bracket, spot, turn)
@@ -300,25 +308,22 @@ def replay(
     requests: Sequence[tuple[str, tuple]],
     progress: Callable[[str], None] | None = None,
     cache: MotionCache | None = None,
+    jobs: int = 1,
 ) -> list[tuple[MotionResult, ...]]:
     """The motion-schedule loop's replay (:mod:`tmp.replay`): each request planned with
-    the elements a plan has in place standing in the object. ``("move", (body, spot,
-    turn, context, hold))``: an element's move from its spot and, held, its retreat;
-    ``("bay", (bracket, context))``: a bracket's transfer to the object's bay."""
+    the elements a plan has in place standing in the object, in ``jobs`` worker
+    processes when more than one. ``("move", (body, spot, turn, context, hold))``: an
+    element's move from its spot and, held, its retreat; ``("bay", (bracket,
+    context))``: a bracket's transfer to the object's bay."""
     say = progress or (lambda _m: None)
-    with Simulation(load_workcell(scene)) as sim:
-        world = Cell(sim, object_geometry(task, design), recipe, cache=cache)
-        out: list[tuple[MotionResult, ...]] = []
-        for kind, args in requests:
-            if kind == "move":
-                body, spot, turn, context, hold = args
-                out.append(tuple(world.move(body, spot, turn, context, hold)))
-            else:
-                body, context = args
-                out.append((world.transfer_to_bay(body, ids.OBJECT, 0, context),))
-            standing = ", ".join(context) or "nothing else"
-            say(f"{task.name}: {kind} of {body} replayed with {standing} in place")
-    return out
+    bodies = [u.body for u in object_geometry(task, design).units(recipe)]
+    setup = _Setup(task, design, scene, recipe, None if cache is None else str(cache.root), bodies)
+    with contextlib.ExitStack() as stack:
+        pool = stack.enter_context(_pool(setup, jobs)) if jobs > 1 and len(requests) > 1 else None
+        sim = stack.enter_context(Simulation(load_workcell(scene)))
+        world = Cell(sim, object_geometry(task, design), recipe, cache=cache, at_spots=bodies)
+        found = _Runner(pool, world, cache).run(list(requests), say)
+    return [tuple(r) for r in found]
 
 
 def element_neighbours(world: Cell) -> dict[str, list[str]]:

@@ -249,14 +249,14 @@ def test_the_scene_counts_by_its_contents_not_its_path(world, cell, monkeypatch)
     assert static_digest(world.sim, world.geo) != first
 
 
-def test_the_code_digest_reads_every_motion_source(monkeypatch, tmp_path):
+def test_the_code_digest_reads_every_motion_source_but_the_orchestration(monkeypatch, tmp_path):
     for p in (ROOT / "tmp" / "motion").glob("*.py"):
         shutil.copy(p, tmp_path / p.name)
     digests = []
     try:
         with monkeypatch.context() as patched:
             patched.setattr(cache_module, "MOTION_DIR", tmp_path)
-            for change in (None, "timing.py", "new.py"):
+            for change in (None, "timing.py", "new.py", "survey.py"):
                 if change is not None:
                     with open(tmp_path / change, "ab") as handle:
                         handle.write(b"\n# changed\n")
@@ -265,7 +265,8 @@ def test_the_code_digest_reads_every_motion_source(monkeypatch, tmp_path):
     finally:
         code_digest.cache_clear()
     assert digests[0] == code_digest()  # the copies are the sources
-    assert len(set(digests)) == 3
+    # A request's planning code counts; the orchestration (survey.py) does not.
+    assert len(set(digests)) == 3 and digests[3] == digests[2]
 
 
 def test_a_urdf_counts_with_its_meshes(tmp_path):
