@@ -137,6 +137,11 @@ def schedule_one(
     return om, replace(s, status=status, lower_bound=bound, gap=gap)
 
 
+LOOP_EFFORT = 0.25
+"""float: The share of the effort of each round of the motion-schedule loop between its
+first and its last (a fraction of a deterministic budget, so runs stay reproducible)."""
+
+
 def schedule_replayed(
     task: Task,
     design: Design,
@@ -157,8 +162,9 @@ def schedule_replayed(
     rounded up over the symmetry orbits (:func:`tmp.symmetry.orbit_max`). A recipe
     still changing after :data:`tmp.replay.MAX_ROUNDS` rounds has no schedule
     (``timeout``, its model's ``rounds`` one more than that: the rounds are part of the
-    effort). The status and bound are those of the first round's optimistic times
-    (:func:`_optimistic_bound`). ``robot_times`` (default: the
+    effort). The first round and the one that confirms the last have the whole effort,
+    the rounds between :data:`LOOP_EFFORT` of it. The status and bound are those of the
+    first round's optimistic times (:func:`_optimistic_bound`). ``robot_times`` (default: the
     scene's) and ``replay`` (default: in the simulated cell) are for tests."""
     times = robot_times or measured(task, design, scene, recipe)
     if times is None:
@@ -166,12 +172,28 @@ def schedule_replayed(
     run = replay or motion_replay(task, design, scene, recipe)
     first: float | None = None  # the first round's bound: that of the optimistic times
     report: tuple = ()
+    # The first round and the last have the whole effort; those between, which only
+    # find what the replays change, a fraction of it.
+    light = replace(params, effort=params.effort * LOOP_EFFORT)
+    current = params
     for round_ in range(1, MAX_ROUNDS + 1):
         if scene.symmetric_times:
             times = orbit_max(design, recipe, times)
         result = schedule_one(
-            task, design, scene, recipe, params, cutoff=cutoff, explain=explain, robot_times=times
+            task, design, scene, recipe, current, cutoff=cutoff, explain=explain, robot_times=times
         )
+        if current is light and result is not None and not result[1].status.has_solution:
+            current = params  # the whole effort may find one
+            result = schedule_one(
+                task,
+                design,
+                scene,
+                recipe,
+                params,
+                cutoff=cutoff,
+                explain=explain,
+                robot_times=times,
+            )
         if result is None:
             return None
         om, s = result
@@ -181,8 +203,9 @@ def schedule_replayed(
         first = s.lower_bound if first is None else first
         requests = requests_of(om, s, times)
         times, report, changed = raised(times, requests, run(requests), s)
-        if not changed:
+        if not changed and current is params:
             return replace(om, replayed=report), _optimistic_bound(s, first)
+        current = params if not changed else light
     # Unsettled: the last schedule is below some replayed duration, so it is no plan.
     unsettled = replace(no_schedule(om.model, params), status=SolveStatus.TIMEOUT)
     return replace(om, replayed=report, rounds=MAX_ROUNDS + 1), unsettled
