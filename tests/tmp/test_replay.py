@@ -239,3 +239,23 @@ def test_on_generated_tasks_the_loop_settles_and_the_validator_agrees(gen, data,
     assert not validate(om.model, s)
     for r in om.replayed:
         assert r.replayed is not None and r.scheduled >= scheduled_seconds(r.replayed) - 1e-9
+
+
+@pytest.mark.slow
+def test_the_table_on_measured_times_settles_in_the_simulated_cell(capsys) -> None:
+    """`coassembly schedule tasks/table.yaml --robot-times motion --json`: the loop ran
+    in the simulated cell, every replayed operation within its scheduled seconds, and
+    the validator (in the command) agreed."""
+    import json
+
+    from tests.shipped import ROOT
+    from tmp.cli import main
+
+    table = str(ROOT / "tasks" / "table.yaml")
+    code = main(["schedule", table, "--robot-times", "motion", "--effort", "quick", "--json", "-q"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 0 and doc["status"] in ("optimal", "feasible")
+    assert doc["motion_rounds"] >= 1 and doc["replayed"]
+    for r in doc["replayed"]:
+        assert r["replayed"] is not None
+        assert r["scheduled"] >= scheduled_seconds(r["replayed"]) - 1e-9
