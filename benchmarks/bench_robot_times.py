@@ -32,6 +32,7 @@ from tmp.effort import effort_from_text
 from tmp.outputs import plan_document
 from tmp.pipeline import load_design
 from tmp.ranking import rank
+from tmp.robot_times import measured
 from tmp.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
@@ -71,9 +72,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                 top=1,
                 limit=effort.max_recipes,
                 plan_effort=effort.plan_seconds,
+                progress=lambda m, t0=started: print(
+                    f"[{time.perf_counter() - t0:7.1f} s] {m}", file=sys.stderr, flush=True
+                ),
             )
             wall = time.perf_counter() - started
-            rows.append(_row(f"{name} (human x{float(factor):g})", times, ranking, wall))
+            label = f"{name} (human x{float(factor):g})"
+            rows.append(_row(label, times, ranking, wall, task, design, scene))
             print(" | ".join(str(v) for v in rows[-1]), file=sys.stderr, flush=True)
     head = "| object | robot times | recipe | anchor | makespan | robot busy | operator idle | bottleneck | spots | loop | wall |"
     print(head if args.markdown else head.replace("|", " "))
@@ -95,7 +100,7 @@ def _human_times(task, factor: float):
     return replace(task, operations=scaled)
 
 
-def _row(name: str, times: str, ranking, wall: float) -> tuple:
+def _row(name: str, times: str, ranking, wall: float, task, design, scene) -> tuple:
     if not ranking.plans:
         return (
             name,
@@ -123,12 +128,16 @@ def _row(name: str, times: str, ranking, wall: float) -> tuple:
     )
     spots = sorted({o["spot"] for o in doc["operations"] if o["spot"]})
     # The motion-schedule loop: rounds, and how far the replays grew past the survey.
-    grew = [o["replayed"] - o["measured"] for o in doc["operations"] if o["replayed"] is not None]
-    loop = (
-        f"{doc['motion_rounds']} rounds, replays {min(grew):+.1f} to {max(grew):+.1f} s"
-        if grew
-        else "-"
-    )
+    loop = "-"
+    if plan.scheduled_in.rounds:
+        survey = measured(task, design, scene, plan.recipe)
+        grew = []
+        for r in plan.scheduled_in.replayed:
+            first = [m for m in survey.of(r.op) or () if m.spot == r.spot]
+            if first and r.replayed is not None:
+                grew.append(r.replayed - first[0].seconds)
+        worst = f", up to {max(grew):+.1f} s on the survey" if grew else ""
+        loop = f"{plan.scheduled_in.rounds} rounds, {len(grew)} replayed{worst}"
     return (
         name,
         times,
