@@ -286,9 +286,13 @@ def _reason(done: list[Done]) -> str:
     if uncarried and all(d.why.startswith(UNCARRIED) or d.why == "limit" for d in done):
         left = sum(1 for d in done if d.why == "limit")
         more = f"; {left} more not tried within --max-recipes" if left else ""
+        tried = (
+            "the one recipe tried cannot"
+            if len(uncarried) == 1
+            else f"none of the {len(uncarried)} recipes tried can"
+        )
         return (
-            f"none of the {_count(len(uncarried), 'recipe')} tried can be carried out in "
-            f"this cell{more}: {uncarried[0].why[len(UNCARRIED) + 2 :]}"
+            f"{tried} be carried out in this cell{more}: {uncarried[0].why[len(UNCARRIED) + 2 :]}"
         )
     left = sum(1 for d in done if d.why == "limit")
     if timed_out or left:
