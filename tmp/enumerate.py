@@ -13,15 +13,18 @@ from dataclasses import dataclass, replace
 
 from asp.design import Design
 from asp.recipes import Recipe
+from asp.status import OrderStatus
 from asp.strategies import automorphisms, strategy_id
 from asp.task import Task
 from cpsat import Schedule, SolveParams, SolveStatus, cut
-from tmp.best_schedule import schedule_replayed
+from tmp.best_schedule import no_schedule, schedule_replayed
 from tmp.bounds import human_work_bound, recipe_bound
+from tmp.budget import order_conflicts
 from tmp.operations import OperationsModel, build_operations
 from tmp.ranked import Plan, Ranking
 from tmp.robot_times import MOTION, NOMINAL, measured
 from tmp.scene import Scene
+from tmp.sequence import plan_order
 from tmp.symmetry import mirror
 
 
@@ -173,6 +176,15 @@ def _branch_and_bound(
             done[i] = replace(d, why="cut")
             continue
         cutoff = math.inf if i in sampled else min(kth, own)
+        if scene.robot_times == MOTION and _no_order(task, design, full[d.recipe.id], params):
+            # No placement order under the mating rules (clingo, at once): infeasible,
+            # and its motion not worth planning.
+            count += 1
+            done[i] = replace(
+                d, result=(full[d.recipe.id], no_schedule(full[d.recipe.id].model, params))
+            )
+            say(f"{task.name}: recipe {d.recipe.id} has no placement order")
+            continue
         if scene.robot_times == MOTION:
             say(f"{task.name}: the robot's motions of recipe {d.recipe.id} (#{count + 1})")
             times = measured(task, design, scene, d.recipe, say)  # the builds reuse it
@@ -205,6 +217,15 @@ def _branch_and_bound(
         ):
             best[d.strategy] = (s.makespan, d.recipe.id)
     return done, best
+
+
+def _no_order(task: Task, design: Design, om: OperationsModel, params: SolveParams) -> bool:
+    """Whether clingo proves the recipe of ``om`` has no placement order, whatever the
+    anchor (within the effort's conflicts)."""
+    order = plan_order(
+        task, design, om, conflicts=order_conflicts(params.effort), deadline=params.deadline
+    )
+    return order.status is OrderStatus.NONE
 
 
 def _best_so_far(best: dict[str, tuple[float, str]], top: int) -> str:

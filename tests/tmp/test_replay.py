@@ -259,3 +259,23 @@ def test_the_table_on_measured_times_settles_in_the_simulated_cell(capsys) -> No
     for r in doc["replayed"]:
         assert r["replayed"] is not None
         assert r["scheduled"] >= scheduled_seconds(r["replayed"]) - 1e-9
+
+
+def test_the_ranking_plans_no_motion_for_a_recipe_with_no_placement_order(monkeypatch) -> None:
+    """On measured times a recipe that clingo proves has no placement order is found
+    infeasible before its motion is planned (the chair's first recipes)."""
+    import tmp.robot_times as robot_times
+    from tests.shipped import ANY
+    from tmp.ranking import rank
+
+    surveyed: list[str] = []
+
+    def survey(task, design, scene, recipe, progress):
+        surveyed.append(recipe.id)
+        return RobotTimes(recipe.id, (), ("spot_1",), reason="stub")
+
+    monkeypatch.setattr(robot_times, "_survey", survey)
+    task, design = load("chair")
+    ranking = rank(task, design, replace(ANY, robot_times="motion"), PARAMS, top=1, limit=3)
+    assert not ranking.plans and len(surveyed) < 3
+    assert ranking.scheduled + len(surveyed) == 3  # the others were proven infeasible
