@@ -178,8 +178,7 @@ def _branch_and_bound(
         cutoff = math.inf if i in sampled else min(kth, own)
         if scene.robot_times == MOTION and _no_order(task, design, full[d.recipe.id], params):
             # No placement order under the mating rules (clingo, at once): infeasible,
-            # and its motion not worth planning.
-            count += 1
+            # and its motion not worth planning. It costs little: not counted in the limit.
             done[i] = replace(
                 d, result=(full[d.recipe.id], no_schedule(full[d.recipe.id].model, params))
             )

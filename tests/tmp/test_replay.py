@@ -265,6 +265,7 @@ def test_the_ranking_plans_no_motion_for_a_recipe_with_no_placement_order(monkey
     """On measured times a recipe that clingo proves has no placement order is found
     infeasible before its motion is planned (the chair's first recipes)."""
     import tmp.robot_times as robot_times
+    from asp.recipes import enumerate_recipes
     from tests.shipped import ANY
     from tmp.ranking import rank
 
@@ -277,5 +278,12 @@ def test_the_ranking_plans_no_motion_for_a_recipe_with_no_placement_order(monkey
     monkeypatch.setattr(robot_times, "_survey", survey)
     task, design = load("chair")
     ranking = rank(task, design, replace(ANY, robot_times="motion"), PARAMS, top=1, limit=3)
-    assert not ranking.plans and len(surveyed) < 3
-    assert ranking.scheduled + len(surveyed) == 3  # the others were proven infeasible
+    assert not ranking.plans
+    assert len(surveyed) == 3 and ranking.scheduled > 3  # and some proven infeasible at once
+    from tmp.enumerate import _no_order
+
+    recipes = {r.id: r for r in enumerate_recipes(task, design, limit=0).recipes}
+    for rid in surveyed:  # each has a placement order
+        assert not _no_order(
+            task, design, build_operations(task, design, ANY, recipes[rid]), PARAMS
+        )
