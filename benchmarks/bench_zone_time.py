@@ -9,8 +9,8 @@ though the arm passes through each in a part of it. This schedules one recipe
 (:func:`tmp.best_schedule.schedule_replayed`, the motion-schedule loop included) twice:
 as coassembly does, and with each option holding only its operation's own zones (where
 it picks and where it puts down), the swept ones dropped from the survey and the
-replays. The second is not safe: its makespan bounds what holding zones per segment
-could win at most. The motion comes from the motion cache (``$COASSEMBLY_CACHE``)
+replays. The second is not safe: the difference estimates what holding zones per
+segment could win (neither makespan need be optimal). The motion comes from the motion cache (``$COASSEMBLY_CACHE``)
 when it has it. See BENCHMARKS.md.
 """
 

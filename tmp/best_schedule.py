@@ -157,7 +157,8 @@ def schedule_replayed(
     """:func:`schedule_one`, and on measured robot times the motion-schedule loop
     (:mod:`tmp.replay`): the plan's moves and object-bay transfers replayed with what it
     has in place, raised or forbidden where they changed, and the recipe solved again,
-    until a round changes nothing. The model returned carries the last round's replays
+    until a round at the whole effort changes nothing; the plan is the best schedule of
+    any round whose replays all stayed within it. The model returned carries its replays
     and the number of rounds. With ``scene.symmetric_times`` each round's times are
     rounded up over the symmetry orbits (:func:`tmp.symmetry.orbit_max`). A recipe
     still changing after :data:`tmp.replay.MAX_ROUNDS` rounds has no schedule
@@ -172,6 +173,8 @@ def schedule_replayed(
     run = replay or motion_replay(task, design, scene, recipe)
     first: float | None = None  # the first round's bound: that of the optimistic times
     report: tuple = ()
+    last: tuple[OperationsModel, Schedule] | None = None  # the last round's, replayed
+    settled: tuple[OperationsModel, Schedule] | None = None  # the best that replayed within
     # The first round and the last have the whole effort; those between, which only
     # find what the replays change, a fraction of it.
     light = replace(params, effort=params.effort * LOOP_EFFORT)
@@ -194,21 +197,36 @@ def schedule_replayed(
                 explain=explain,
                 robot_times=times,
             )
-        if result is None:
-            return None
+        if result is None or not result[1].status.has_solution:
+            if round_ == 1 or settled is not None:
+                break
+            # A later round's bound is the raised times': only the first round's holds.
+            assert last is not None
+            return last[0], _without_plan(last[0], params, first)
         om, s = result
         om = replace(om, replayed=report, rounds=round_)
-        if not s.status.has_solution:
-            return om, s
         first = s.lower_bound if first is None else first
         requests = requests_of(om, s, times)
         times, report, changed = raised(times, requests, run(requests), s)
+        last = (replace(om, replayed=report), s)
+        if not changed and (settled is None or s.makespan < settled[1].makespan):
+            settled = last  # every replay within its scheduled seconds: a plan
         if not changed and current is params:
-            return replace(om, replayed=report), _optimistic_bound(s, first)
+            break
         current = params if not changed else light
+    if settled is not None:
+        assert first is not None
+        return settled[0], _optimistic_bound(settled[1], first)
+    if last is None:
+        return result  # the first round: no schedule, or pruned by the cutoff
     # Unsettled: the last schedule is below some replayed duration, so it is no plan.
-    unsettled = replace(no_schedule(om.model, params), status=SolveStatus.TIMEOUT)
-    return replace(om, replayed=report, rounds=MAX_ROUNDS + 1), unsettled
+    return replace(last[0], rounds=MAX_ROUNDS + 1), _without_plan(last[0], params, first)
+
+
+def _without_plan(om: OperationsModel, params: SolveParams, first: float | None) -> Schedule:
+    """No schedule (``timeout``), with the first round's bound."""
+    empty = replace(no_schedule(om.model, params), status=SolveStatus.TIMEOUT)
+    return replace(empty, lower_bound=first or 0.0)
 
 
 def _optimistic_bound(s: Schedule, first: float) -> Schedule:

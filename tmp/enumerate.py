@@ -303,17 +303,22 @@ def _reason(done: list[Done]) -> str:
     if any(d.why == "cut" for d in done) or not done:
         return "the time limit came before a plan was found"
     uncarried = [d for d in done if d.why.startswith(UNCARRIED)]
-    if uncarried and all(d.why.startswith(UNCARRIED) or d.why == "limit" for d in done):
+    no_order = [
+        d for d in done if d.result is not None and d.result[1].status is SolveStatus.INFEASIBLE
+    ]
+    if uncarried and all(
+        d.why.startswith(UNCARRIED) or d.why == "limit" or d in no_order for d in done
+    ):
         left = sum(1 for d in done if d.why == "limit")
-        more = f"; {left} more not tried within --max-recipes" if left else ""
         tried = (
             "the one recipe tried cannot"
             if len(uncarried) == 1
             else f"none of the {len(uncarried)} recipes tried can"
         )
-        return (
-            f"{tried} be carried out in this cell{more}: {uncarried[0].why[len(UNCARRIED) + 2 :]}"
-        )
+        why = uncarried[0].why[len(UNCARRIED) + 2 :]
+        others = f"; {len(no_order)} more are infeasible" if no_order else ""
+        more = f"; {left} more not tried within --max-recipes" if left else ""
+        return f"{tried} be carried out in this cell ({why}){others}{more}"
     left = sum(1 for d in done if d.why == "limit")
     if timed_out or left:
         return (

@@ -190,13 +190,19 @@ def schedule_recipe(
     from tmp.robot_times import NOMINAL, measured
     from tmp.sequence import why_no_order
 
-    times = measured(task, design, scene, recipe)
-    if times is not None and not times.carried_out:
+    if scene.robot_times != NOMINAL:
+        # Before any motion is planned: no placement order (clingo, quickly), or a
+        # survey that says the cell cannot carry the recipe out.
         nominal = build_operations(task, design, replace(scene, robot_times=NOMINAL), recipe)
         empty = no_schedule(nominal.model, params)
-        return Scheduled(
-            nominal, empty, (), 0.0, f"cannot be carried out in this cell: {times.reason}"
-        )
+        if len(nominal.model.operations) <= LARGE_RECIPE:
+            order = _whole_order(task, design, nominal, params)
+            if order.status is OrderStatus.NONE:
+                return Scheduled(nominal, empty, (), 0.0, why_no_order(nominal, order))
+        times = measured(task, design, scene, recipe)
+        if times is not None and not times.carried_out:
+            why = f"cannot be carried out in this cell: {times.reason}"
+            return Scheduled(nominal, empty, (), 0.0, why)
     whole = build_operations(task, design, scene, recipe)
     if len(whole.model.operations) > LARGE_RECIPE:
         result = schedule_by_order(task, design, scene, recipe, params, own=whole)

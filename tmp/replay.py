@@ -161,7 +161,7 @@ def motion_replay(
         from tmp.motion.survey import replay
 
         motion = [r.motion for r in requests]
-        jobs = os.cpu_count() or 1
+        jobs = min(len(os.sched_getaffinity(0)), len(motion))
         done = replay(task, design, scene, recipe, motion, progress, MotionCache(), jobs)
         return [tuple(_measured(r) for r in results) for results in done]
 

@@ -205,7 +205,7 @@ def test_a_recipe_the_cell_cannot_carry_out_is_not_scheduled(monkeypatch) -> Non
     ranking = rank(task, design, scene, PARAMS, top=1, limit=3)
     assert not ranking.plans and ranking.pruned == 0
     assert ranking.reason.startswith("none of the 3 recipes tried can be carried out")
-    assert ranking.reason.endswith("D_9 is out of reach (stub)")
+    assert "(D_9 is out of reach (stub))" in ranking.reason
 
 
 @settings(deadline=None)

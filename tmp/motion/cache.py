@@ -28,8 +28,9 @@ does not) of
   request is planned, every body by name with its pose and its world box (the context
   placed, the rest in storage, and any body a caller added or moved), the arm's joints,
   the finger opening and what it holds;
-- ``code``: the sha256 of every ``tmp/motion/*.py`` read as bytes (a package version does
-  not change while the code does), ``constants``: the current values of the planning
+- ``code``: the sha256 of every ``tmp/motion/*.py`` but the orchestration
+  (:data:`ORCHESTRATION`) read as bytes (a package version does not change while the
+  code does), ``constants``: the current values of the planning
   modules' upper-case module constants (a patched ``PLANNER_ITERATIONS`` is another key),
   ``libraries``: the versions of Python, numpy, pybullet, toppra and scipy.
 

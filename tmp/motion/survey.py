@@ -313,7 +313,7 @@ def replay(
     """The motion-schedule loop's replay (:mod:`tmp.replay`): each request planned with
     the elements a plan has in place standing in the object, in ``jobs`` worker
     processes when more than one. ``("move", (body, spot, turn, context, hold))``: an
-    element's move from its spot and, held, its retreat; ``("bay", (bracket,
+    element's move from its spot and, held, its retreat; ``("bay-replay", (bracket,
     context))``: a bracket's transfer to the object's bay."""
     say = progress or (lambda _m: None)
     bodies = [u.body for u in object_geometry(task, design).units(recipe)]
