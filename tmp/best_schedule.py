@@ -179,24 +179,19 @@ def schedule_replayed(
     # find what the replays change, a fraction of it.
     light = replace(params, effort=params.effort * LOOP_EFFORT)
     current = params
+
+    def solve_with(p: SolveParams) -> tuple[OperationsModel, Schedule] | None:
+        return schedule_one(
+            task, design, scene, recipe, p, cutoff=cutoff, explain=explain, robot_times=times
+        )
+
     for round_ in range(1, MAX_ROUNDS + 1):
         if scene.symmetric_times:
             times = orbit_max(design, recipe, times)
-        result = schedule_one(
-            task, design, scene, recipe, current, cutoff=cutoff, explain=explain, robot_times=times
-        )
+        result = solve_with(current)
         if current is light and result is not None and not result[1].status.has_solution:
             current = params  # the whole effort may find one
-            result = schedule_one(
-                task,
-                design,
-                scene,
-                recipe,
-                params,
-                cutoff=cutoff,
-                explain=explain,
-                robot_times=times,
-            )
+            result = solve_with(params)
         if result is None or not result[1].status.has_solution:
             if round_ == 1 or settled is not None:
                 break
@@ -204,7 +199,7 @@ def schedule_replayed(
             assert last is not None
             return last[0], _without_plan(last[0], params, first)
         om, s = result
-        om = replace(om, replayed=report, rounds=round_)
+        om = replace(om, rounds=round_)
         first = s.lower_bound if first is None else first
         requests = requests_of(om, s, times)
         times, report, changed = raised(times, requests, run(requests), s)
@@ -230,9 +225,9 @@ def _without_plan(om: OperationsModel, params: SolveParams, first: float | None)
 
 
 def _optimistic_bound(s: Schedule, first: float) -> Schedule:
-    """The loop's last schedule with the first round's bound: raises and blocks apply
-    in every context, whatever order caused them, so a later round's bound (and its
-    "optimal") holds only for the times as raised; the first round's, on the survey's
+    """The loop's plan with the first round's bound: raises apply in every context and
+    blocks whenever as much stands, whatever order caused them, so a later round's bound
+    (and its "optimal") holds only for the times as raised; the first round's, on the survey's
     optimistic times, holds for every schedule the loop can give."""
     assert s.makespan is not None
     bound = min(first, s.makespan)

@@ -176,15 +176,14 @@ def _branch_and_bound(
             done[i] = replace(d, why="cut")
             continue
         cutoff = math.inf if i in sampled else min(kth, own)
-        if scene.robot_times == MOTION and _no_order(task, design, full[d.recipe.id], params):
-            # No placement order under the mating rules (clingo, at once): infeasible,
-            # and its motion not worth planning. It costs little: not counted in the limit.
-            done[i] = replace(
-                d, result=(full[d.recipe.id], no_schedule(full[d.recipe.id].model, params))
-            )
-            say(f"{task.name}: recipe {d.recipe.id} has no placement order")
-            continue
         if scene.robot_times == MOTION:
+            structure = full[d.recipe.id]  # the nominal model: the same mating rules
+            if _no_order(task, design, structure, params):
+                # No placement order under the mating rules (clingo, at once):
+                # infeasible, its motion not worth planning, not counted in the limit.
+                done[i] = replace(d, result=(structure, no_schedule(structure.model, params)))
+                say(f"{task.name}: recipe {d.recipe.id} has no placement order")
+                continue
             say(f"{task.name}: the robot's motions of recipe {d.recipe.id} (#{count + 1})")
             times = measured(task, design, scene, d.recipe, say)  # the builds reuse it
             if times is not None and not times.carried_out:

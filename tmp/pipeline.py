@@ -190,6 +190,7 @@ def schedule_recipe(
     from tmp.robot_times import NOMINAL, measured
     from tmp.sequence import why_no_order
 
+    ordered = False  # a placement order found already
     if scene.robot_times != NOMINAL:
         # Before any motion is planned: no placement order (clingo, quickly), or a
         # survey that says the cell cannot carry the recipe out.
@@ -199,6 +200,7 @@ def schedule_recipe(
             order = _whole_order(task, design, nominal, params)
             if order.status is OrderStatus.NONE:
                 return Scheduled(nominal, empty, (), 0.0, why_no_order(nominal, order))
+            ordered = True
         times = measured(task, design, scene, recipe)
         if times is not None and not times.carried_out:
             why = f"cannot be carried out in this cell: {times.reason}"
@@ -221,8 +223,8 @@ def schedule_recipe(
             empty = no_schedule(whole.model, params)
             return Scheduled(whole, empty, (), 0.0, reason)
     else:
-        order = _whole_order(task, design, whole, params)
-        if order.status is OrderStatus.NONE:
+        order = None if ordered else _whole_order(task, design, whole, params)
+        if order is not None and order.status is OrderStatus.NONE:
             empty = no_schedule(whole.model, params)
             return Scheduled(whole, empty, (), 0.0, why_no_order(whole, order))
         result = schedule_replayed(task, design, scene, recipe, params)

@@ -163,14 +163,9 @@ def motion_replay(
         motion = [r.motion for r in requests]
         jobs = min(len(os.sched_getaffinity(0)), len(motion))
         done = replay(task, design, scene, recipe, motion, progress, MotionCache(), jobs)
-        return [tuple(_measured(r) for r in results) for results in done]
+        return [
+            tuple((Measured.of_result(r), "") if r.ok else (None, r.reason) for r in results)
+            for results in done
+        ]
 
     return run
-
-
-def _measured(r) -> tuple[Measured | None, str]:
-    """A motion result as the loop reads it."""
-    if not r.ok:
-        return None, r.reason
-    spot = None if r.key.spot == ids.OBJECT else r.key.spot
-    return Measured(spot, r.duration, r.key, tuple(r.zones)), ""

@@ -32,7 +32,7 @@ if TYPE_CHECKING:
     from asp.design import Design
     from asp.recipes import Recipe
     from asp.task import Task
-    from tmp.motion.results import MotionKey
+    from tmp.motion.results import MotionKey, MotionResult
     from tmp.scene import Scene
 
 NOMINAL, MOTION = "nominal", "motion"
@@ -56,6 +56,12 @@ class Measured:
     seconds: float  # as measured
     key: MotionKey
     zones: tuple[str, ...]  # the zones its swept volume enters
+
+    @classmethod
+    def of_result(cls, r: MotionResult) -> Measured:
+        """An ok motion result as the schedule takes it (spot None: into the object)."""
+        spot = None if r.key.spot == "object" else r.key.spot
+        return cls(spot, r.duration, r.key, tuple(r.zones))
 
 
 @dataclass(frozen=True)
@@ -148,8 +154,7 @@ def _survey(
     for op_id, r in s.entries:
         results = found.setdefault(op_id, [])
         if r.ok:
-            spot = None if r.key.spot == "object" else r.key.spot
-            results.append(Measured(spot, r.duration, r.key, tuple(r.zones)))
+            results.append(Measured.of_result(r))
     return RobotTimes(
         recipe.id,
         tuple((k, tuple(v)) for k, v in found.items()),

@@ -101,12 +101,18 @@ def _check_settled(om, s, times: RobotTimes, per_element: float, blocked: str | 
         assert r.replayed is not None and r.scheduled >= scheduled_seconds(r.replayed) - 1e-9
 
 
-def test_the_loop_raises_what_grew_and_ends_with_no_duration_below_its_replay() -> None:
+def _looped(per_element: float, blocked: str | None):
+    """The table's first recipe through the loop on the stub survey and replay: the
+    recipe, the stub times, the model and schedule, and the replay's calls."""
     task, design, recipe, times = _recipe()
-    run, calls = _stub_replay(times, 6.0, None)
+    run, calls = _stub_replay(times, per_element, blocked)
     result = schedule_replayed(task, design, SCENE, recipe, PARAMS, robot_times=times, replay=run)
     assert result is not None
-    om, s = result
+    return recipe, times, *result, calls
+
+
+def test_the_loop_raises_what_grew_and_ends_with_no_duration_below_its_replay() -> None:
+    recipe, times, om, s, calls = _looped(6.0, None)
     _check_settled(om, s, times, 6.0, None)
     assert om.rounds == len(calls) >= 2  # the first schedule was optimistic
     doc = plan_document(Plan(1, recipe, "", om, om, s, 1))
@@ -117,21 +123,13 @@ def test_the_loop_raises_what_grew_and_ends_with_no_duration_below_its_replay() 
 
 
 def test_a_move_impossible_in_its_context_is_forbidden_and_the_loop_goes_on() -> None:
-    task, design, recipe, times = _recipe()
     blocked = "D_3"
-    run, calls = _stub_replay(times, 1.0, blocked)
-    result = schedule_replayed(task, design, SCENE, recipe, PARAMS, robot_times=times, replay=run)
-    assert result is not None
-    om, s = result
+    _, times, om, s, _ = _looped(1.0, blocked)
     _check_settled(om, s, times, 1.0, blocked)
 
 
 def test_nothing_grows_and_one_round_settles() -> None:
-    task, design, recipe, times = _recipe()
-    run, calls = _stub_replay(times, 0.0, None)
-    result = schedule_replayed(task, design, SCENE, recipe, PARAMS, robot_times=times, replay=run)
-    assert result is not None
-    om, s = result
+    _, _, om, s, calls = _looped(0.0, None)
     assert om.rounds == 1 and len(calls) == 1
     assert all(r.replayed is not None for r in om.replayed)
 

@@ -316,12 +316,13 @@ def replay(
     element's move from its spot and, held, its retreat; ``("bay-replay", (bracket,
     context))``: a bracket's transfer to the object's bay."""
     say = progress or (lambda _m: None)
-    bodies = [u.body for u in object_geometry(task, design).units(recipe)]
+    geo = object_geometry(task, design)
+    bodies = [u.body for u in geo.units(recipe)]
     setup = _Setup(task, design, scene, recipe, None if cache is None else str(cache.root), bodies)
     with contextlib.ExitStack() as stack:
         pool = stack.enter_context(_pool(setup, jobs)) if jobs > 1 and len(requests) > 1 else None
         sim = stack.enter_context(Simulation(load_workcell(scene)))
-        world = Cell(sim, object_geometry(task, design), recipe, cache=cache, at_spots=bodies)
+        world = Cell(sim, geo, recipe, cache=cache, at_spots=bodies)
         found = _Runner(pool, world, cache).run(list(requests), say)
     return [tuple(r) for r in found]
 
